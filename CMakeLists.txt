@@ -1,0 +1,86 @@
+cmake_minimum_required(VERSION 3.20)
+# scikit-build-core sets SKBUILD_PROJECT_NAME/VERSION; a plain CMake build reads the same version.
+if(DEFINED SKBUILD_PROJECT_VERSION)
+  set(_chute_version ${SKBUILD_PROJECT_VERSION})
+else()
+  file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/pyproject.toml" _v REGEX "^version = ")
+  string(REGEX REPLACE "^version = \"([^\"]+)\"" "\\1" _chute_version "${_v}")
+endif()
+project(chute VERSION ${_chute_version} LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(CHUTE_BUILD_TESTS "Build the C++ tests (GoogleTest)" ON)
+option(CHUTE_BUILD_APPS "Build the chute_sim command-line program" ON)
+option(CHUTE_BUILD_PYTHON "Build the pybind11 module chute._core" OFF)
+option(CHUTE_NATIVE "Compile for this machine's CPU (-march=native)" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# --- the header-only library: physics, limiters, scheme, boundaries, time loop (no I/O) ---
+add_library(chute INTERFACE)
+add_library(chute::chute ALIAS chute)
+target_include_directories(chute INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(chute INTERFACE Eigen3::Eigen)
+target_compile_features(chute INTERFACE cxx_std_17)
+target_compile_definitions(chute INTERFACE CHUTE_VERSION="${PROJECT_VERSION}")
+
+# --- scenario files (TOML, toml++) and HDF5 output: separate targets so numerics never see them ---
+find_package(tomlplusplus REQUIRED)
+add_library(chute_scenario INTERFACE)
+add_library(chute::scenario ALIAS chute_scenario)
+target_link_libraries(chute_scenario INTERFACE chute::chute tomlplusplus::tomlplusplus)
+
+find_package(HDF5 REQUIRED COMPONENTS C HL)
+add_library(chute_hdf5 INTERFACE)
+add_library(chute::hdf5 ALIAS chute_hdf5)
+target_include_directories(chute_hdf5 INTERFACE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(chute_hdf5 INTERFACE chute::scenario ${HDF5_HL_LIBRARIES} ${HDF5_C_LIBRARIES})
+target_compile_definitions(chute_hdf5 INTERFACE ${HDF5_DEFINITIONS})
+
+add_library(chute_optimise INTERFACE)
+# -fopenmp-simd honours the scheme's `#pragma omp simd` (no OpenMP runtime); -fno-math-errno lets sqrt vectorise
+target_compile_options(chute_optimise INTERFACE $<$<CONFIG:Release>:-O3> -fopenmp-simd -fno-math-errno)
+if(CHUTE_NATIVE)
+  target_compile_options(chute_optimise INTERFACE -march=native)
+endif()
+
+if(CHUTE_BUILD_APPS)
+  find_package(CLI11 REQUIRED)
+  add_executable(chute_sim apps/chute_sim.cpp)
+  target_link_libraries(chute_sim PRIVATE chute::hdf5 CLI11::CLI11 chute_optimise)
+  install(TARGETS chute_sim RUNTIME DESTINATION bin)
+endif()
+
+if(CHUTE_BUILD_PYTHON)
+  find_package(Python REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG REQUIRED)
+  pybind11_add_module(_core MODULE python/src/bindings.cpp WITH_SOABI)
+  target_link_libraries(_core PRIVATE chute::hdf5 chute_optimise)
+  install(TARGETS _core DESTINATION chute)
+  if(CHUTE_BUILD_APPS)
+    # the wheel carries chute_sim too, so `pip install .` puts it on PATH
+    install(TARGETS chute_sim RUNTIME DESTINATION ${SKBUILD_SCRIPTS_DIR})
+  endif()
+endif()
+
+if(CHUTE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  file(GLOB _chute_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/cpp/test_*.cpp)
+  include(GoogleTest)
+  foreach(_src IN LISTS _chute_tests)
+    get_filename_component(_name ${_src} NAME_WE)
+    add_executable(${_name} ${_src})
+    target_link_libraries(${_name} PRIVATE chute::hdf5 GTest::gtest_main chute_optimise)
+    target_compile_options(${_name} PRIVATE -Wall -Wextra)
+    target_compile_definitions(${_name} PRIVATE CHUTE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    gtest_discover_tests(${_name} DISCOVERY_TIMEOUT 60)
+  endforeach()
+endif()

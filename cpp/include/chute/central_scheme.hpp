@@ -1,0 +1,291 @@
+/// The high-resolution non-oscillatory central (NOC) scheme of Nessyahu & Tadmor (1990) as used for
+/// avalanches by Tai et al. (2002) and Pudasaini & Kroener (2008, sec. II), in its non-staggered form
+/// (Jiang et al. 1998): a predictor at the half step, the staggered corrector over [x_j, x_j+1],
+/// then the cell averages of the staggered reconstruction back on the fixed cell centres.
+/// Templated on the TVD limiter; knows nothing of files, scenarios or time loops.
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "chute/boundary.hpp"
+#include "chute/savage_hutter.hpp"
+#include "chute/state.hpp"
+
+namespace chute {
+
+/// Volumes per unit width (m^2) that crossed the two ends during a step; positive = into the channel.
+struct EndTransfer {
+  double upstream = 0.0;
+  double downstream = 0.0;
+};
+
+template <class Limiter>
+class CentralScheme {
+ public:
+  CentralScheme(const SavageHutter& physics, int cells) : sh_(physics), n_(cells) {
+    const int p = cells + 2 * State::ghosts;
+    for (auto* a : {&dh_, &dm_, &hp_, &mp_, &up_, &flux_, &hs_, &ms_, &dhs_, &dms_, &phi_, &h_new_, &m_new_, &speed_, &beta_})
+      a->setZero(p);
+  }
+
+  /// Advances w by dt with the given end conditions; returns the volumes that crossed the ends.
+  EndTransfer step(State& w, double dt, const End& upstream, const End& downstream) {
+    fill_ghosts(w, upstream, true);
+    fill_ghosts(w, downstream, false);
+    const double lambda = dt / w.dx;
+    predictor(w, dt, lambda);
+    staggered_corrector(w, dt, lambda);
+    return project(w, dt, lambda, upstream, downstream);
+  }
+
+  /// Largest |u| + sqrt(beta h) over the interior after the last step (or after `measure`).
+  double max_speed() const { return max_speed_; }
+  double measure(const State& w) {
+    max_speed_ = 0.0;
+    for (int i = w.first(); i < w.end(); ++i) max_speed_ = std::max(max_speed_, sh_.max_speed(w.h[i], w.u[i]));
+    return max_speed_;
+  }
+
+ private:
+  // Padded indices: cell i; staggered cell k spans the centres of cells k and k+1 (x_{k+1/2}).
+
+  /// Limited differences and the half-step values w_i^{n+1/2} = w_i - (lambda/2) A(w_i) dw_i + (dt/2) s,
+  /// with the Jacobian A = [[0, 1], [beta h - u^2, 2u]] and friction applied as a projection.
+  void predictor(const State& w, double dt, double lambda) {
+    const double* __restrict h = w.h.data();
+    const double* __restrict m = w.m.data();
+    const double* __restrict u = w.u.data();
+    double* __restrict dh = dh_.data();
+    double* __restrict dm = dm_.data();
+    double* __restrict hp = hp_.data();
+    double* __restrict mp = mp_.data();
+    double* __restrict up = up_.data();
+    double* __restrict flux = flux_.data();
+    double* __restrict beta = beta_.data();
+    const double beta_act = sh_.k_active * sh_.g_normal, beta_pass = sh_.k_passive * sh_.g_normal;
+    const double gravity = 0.5 * dt * sh_.g_along, friction = 0.5 * dt * sh_.friction, h_dry = sh_.h_dry;
+    const int last = static_cast<int>(w.h.size()) - 1;
+#pragma omp simd
+    for (int i = 1; i < last; ++i) {
+      dh[i] = Limiter::slope(h[i] - h[i - 1], h[i + 1] - h[i]);
+      dm[i] = Limiter::slope(m[i] - m[i - 1], m[i + 1] - m[i]);
+      beta[i] = u[i + 1] > u[i - 1] ? beta_act : beta_pass;  // SavageHutter::k from the central du
+    }
+#pragma omp simd
+    for (int i = 1; i < last; ++i) {
+      const double h_half = std::max(h[i] - 0.5 * lambda * dm[i], 0.0);
+      const double m_trial =
+          m[i] - 0.5 * lambda * ((beta[i] * h[i] - u[i] * u[i]) * dh[i] + 2.0 * u[i] * dm[i]) + gravity * h[i];
+      const double m_half = h_half > h_dry ? SavageHutter::apply_friction(m_trial, friction * h[i]) : 0.0;
+      hp[i] = h_half;
+      mp[i] = m_half;
+      up[i] = m_half / std::max(h_half, h_dry);  // m_half = 0 on dry cells
+      flux[i] = lambda * m_half;  // mass through the centre x_i over the step, per dx
+    }
+  }
+
+  /// Momentum of staggered cell k before friction: the average of the reconstruction over
+  /// [x_k, x_k+1] minus the advective flux difference at the half step, minus the pressure
+  /// K_{k+1/2} g cos(zeta) hbar (h_{k+1} - h_k) = K d(g cos(zeta) h^2/2) with ONE K for the control
+  /// volume (the Savage-Hutter form: a switch of K between cells of equal depth exerts no force),
+  /// plus gravity on the trapezoidal mean depth hbar.
+  double staggered_trial_momentum(const State& w, int k, double dt, double lambda) const {
+    const double hbar = 0.5 * (hp_[k] + hp_[k + 1]);
+    const double beta = sh_.k(w.u[k + 1] - w.u[k]) * sh_.g_normal;
+    return 0.5 * (w.m[k] + w.m[k + 1]) + 0.125 * (dm_[k] - dm_[k + 1]) -
+           (flux_[k + 1] * up_[k + 1] - flux_[k] * up_[k]) - lambda * beta * hbar * (hp_[k + 1] - hp_[k]) +
+           dt * sh_.g_along * hbar;
+  }
+
+  void staggered_corrector(const State& w, double dt, double lambda) {
+    const int first = 1, last = n_ + 2 * State::ghosts - 2;  // staggered cells with both neighbours predicted
+    const double* __restrict h = w.h.data();
+    const double* __restrict m = w.m.data();
+    const double* __restrict u = w.u.data();
+    const double* __restrict dh = dh_.data();
+    const double* __restrict dm = dm_.data();
+    const double* __restrict hp = hp_.data();
+    const double* __restrict up = up_.data();
+    const double* __restrict flux = flux_.data();
+    double* __restrict hs = hs_.data();
+    double* __restrict ms = ms_.data();
+    int negative = 0;
+#pragma omp simd reduction(| : negative)
+    for (int k = first; k < last; ++k) {
+      hs[k] = 0.5 * (h[k] + h[k + 1]) + 0.125 * (dh[k] - dh[k + 1]) - (flux[k + 1] - flux[k]);
+      negative |= hs[k] < 0.0;
+    }
+    if (negative) keep_staggered_depth_positive(w, first, last);
+    const double beta_act = sh_.k_active * sh_.g_normal, beta_pass = sh_.k_passive * sh_.g_normal;
+    const double gravity = dt * sh_.g_along, friction = dt * sh_.friction, h_dry = sh_.h_dry;
+#pragma omp simd
+    for (int k = first; k < last; ++k) {
+      // the same arithmetic as staggered_trial_momentum, inlined for vectorisation
+      const double hbar = 0.5 * (hp[k] + hp[k + 1]);
+      const double beta = u[k + 1] > u[k] ? beta_act : beta_pass;
+      const double trial = 0.5 * (m[k] + m[k + 1]) + 0.125 * (dm[k] - dm[k + 1]) -
+                           (flux[k + 1] * up[k + 1] - flux[k] * up[k]) - lambda * beta * hbar * (hp[k + 1] - hp[k]) +
+                           gravity * hbar;
+      const double m_star = SavageHutter::apply_friction(trial, friction * hbar);
+      ms[k] = hs[k] > h_dry ? m_star : 0.0;
+    }
+  }
+
+  /// Rarely needed: where a staggered cell would lose more mass through the centres than its
+  /// reconstruction holds, its outgoing centre fluxes are scaled down (conservative, exact h >= 0).
+  void keep_staggered_depth_positive(const State& w, int first, int last) {
+    const double* h = w.h.data();
+    for (int sweep = 0; sweep < last - first + 1; ++sweep) {
+      bool changed = false;
+      for (int k = first; k < last; ++k) {
+        if (hs_[k] >= 0.0) continue;
+        const double content = 0.5 * (h[k] + h[k + 1]) + 0.125 * (dh_[k] - dh_[k + 1]);
+        const double in = std::max(flux_[k], 0.0) + std::max(-flux_[k + 1], 0.0);
+        const double out = std::max(-flux_[k], 0.0) + std::max(flux_[k + 1], 0.0);
+        const double scale = out > 0.0 ? std::clamp((std::max(content, 0.0) + in) / out, 0.0, 1.0) : 0.0;
+        if (flux_[k] < 0.0) flux_[k] *= scale;
+        if (flux_[k + 1] > 0.0) flux_[k + 1] *= scale;
+        for (int j = std::max(first, k - 1); j <= std::min(last - 1, k + 1); ++j)
+          hs_[j] = 0.5 * (h[j] + h[j + 1]) + 0.125 * (dh_[j] - dh_[j + 1]) - (flux_[j + 1] - flux_[j]);
+        hs_[k] = std::max(hs_[k], 0.0);  // what is left is round-off
+        changed = true;
+      }
+      if (!changed) break;
+    }
+  }
+
+  /// Back to the cell centres: cell i is the right half of staggered cell i-1 and the left half of
+  /// staggered cell i. Momentum is the average of the staggered reconstruction (exact zeros stay
+  /// zero); depth is updated in flux form h_i - (Phi_i - Phi_{i-1}) through the interfaces x_{i+1/2},
+  /// which lets the ends prescribe exact volumes and keeps a deposit held by friction exactly at rest.
+  EndTransfer project(State& w, double dt, double lambda, const End& upstream, const End& downstream) {
+    const int g = State::ghosts, first = g, end = g + n_;
+    const double* __restrict h = w.h.data();
+    const double* __restrict m = w.m.data();
+    const double* __restrict dh = dh_.data();
+    const double* __restrict flux = flux_.data();
+    const double* __restrict hs = hs_.data();
+    const double* __restrict ms = ms_.data();
+    double* __restrict dhs = dhs_.data();
+    double* __restrict dms = dms_.data();
+    double* __restrict phi = phi_.data();
+    double* __restrict h_new = h_new_.data();
+    double* __restrict m_new = m_new_.data();
+#pragma omp simd
+    for (int k = first - 1; k < end; ++k) {
+      dhs[k] = Limiter::slope(hs[k] - hs[k - 1], hs[k + 1] - hs[k]);
+      dms[k] = Limiter::slope(ms[k] - ms[k - 1], ms[k + 1] - ms[k]);
+    }
+#pragma omp simd
+    for (int i = first; i < end; ++i) m_new[i] = 0.5 * (ms[i - 1] + ms[i]) + 0.125 * (dms[i - 1] - dms[i]);
+    m_new[first - 1] = m[first - 1], m_new[end] = m[end];  // ghosts: only their zero-ness is read below
+#pragma omp simd
+    for (int k = first - 1; k < end; ++k) {
+      // mass through x_{k+1/2}: the part of staggered cell k right of it, less what was there, plus
+      // what left through the centre x_{k+1}
+      const double through = 0.5 * hs[k] + 0.125 * dhs[k] - (0.5 * h[k + 1] - 0.125 * dh[k + 1]) + flux[k + 1];
+      // two neighbours at rest before and after the step, held by friction: no mass moves
+      const bool at_rest = m[k] == 0.0 && m[k + 1] == 0.0 && m_new[k] == 0.0 && m_new[k + 1] == 0.0;
+      phi[k] = at_rest ? 0.0 : through;
+    }
+    impose_end(w, upstream, first - 1, dt, lambda);
+    impose_end(w, downstream, end - 1, dt, lambda);
+    int negative = 0;
+#pragma omp simd reduction(| : negative)
+    for (int i = first; i < end; ++i) {
+      h_new[i] = h[i] - (phi[i] - phi[i - 1]);
+      negative |= h_new[i] < 0.0;
+    }
+    if (negative) keep_depth_positive(w, first, end);
+    commit(w);
+    max_speed_ = speed_.segment(first, n_).maxCoeff();
+    return {phi[first - 1] * w.dx, -phi[end - 1] * w.dx};
+  }
+
+  /// Writes the new cell values into the state (u := 0 and m := 0 on dry cells) and the wave speeds.
+  void commit(State& w) {
+    const int first = State::ghosts, end = State::ghosts + n_;
+    const double* __restrict h_new = h_new_.data();
+    const double* __restrict m_new = m_new_.data();
+    double* __restrict h = w.h.data();
+    double* __restrict m = w.m.data();
+    double* __restrict u = w.u.data();
+    double* __restrict speed = speed_.data();
+    const double h_dry = sh_.h_dry, beta_max = std::max(sh_.k_active, sh_.k_passive) * sh_.g_normal;
+#pragma omp simd
+    for (int i = first; i < end; ++i) {
+      h[i] = h_new[i];
+      m[i] = h_new[i] > h_dry ? m_new[i] : 0.0;
+      u[i] = m[i] / std::max(h_new[i], h_dry);
+      speed[i] = std::abs(u[i]) + std::sqrt(beta_max * h_new[i]);  // SavageHutter::max_speed
+    }
+  }
+
+  /// Replaces the mass flux through an end by its exact value: zero for a wall, the gate's delivery
+  /// q dt for an open gate (with the gate's momentum flux q u_s + beta h_s^2 / 2 in place of the
+  /// scheme's), the scheme's own for outflow.
+  void impose_end(const State& w, const End& end, int k, double dt, double lambda) {
+    switch (end.type) {
+      case End::Type::wall: phi_[k] = 0.0; break;
+      case End::Type::outflow: break;
+      case End::Type::gate: {
+        const double beta = sh_.k(w.u[k + 1] - w.u[k]) * sh_.g_normal;
+        const double q = end.depth * end.velocity;
+        const double gate_momentum = end.share * lambda * (q * end.velocity + 0.5 * beta * end.depth * end.depth);
+        m_new_[k + 1] += gate_momentum - interface_momentum_flux(w, k, dt, lambda);
+        phi_[k] = end.share * lambda * q;
+        break;
+      }
+    }
+  }
+
+  /// The scheme's momentum flux through x_{k+1/2}, consistent with the projection: the right half of
+  /// staggered cell k, less what was there, plus what left it through the centre x_{k+1} (advection
+  /// and pressure as seen from cell k), less half of its gravity and friction impulse.
+  double interface_momentum_flux(const State& w, int k, double dt, double lambda) const {
+    const double trial = staggered_trial_momentum(w, k, dt, lambda);
+    const double beta = sh_.k(w.u[k + 1] - w.u[k]) * sh_.g_normal;
+    const double gravity_and_friction = (ms_[k] - trial) + dt * sh_.g_along * 0.5 * (hp_[k] + hp_[k + 1]);
+    return 0.5 * ms_[k] + 0.125 * dms_[k] - (0.5 * w.m[k + 1] - 0.125 * dm_[k + 1]) + flux_[k + 1] * up_[k + 1] +
+           lambda * 0.5 * beta * hp_[k + 1] * hp_[k + 1] - 0.5 * gravity_and_friction;
+  }
+
+  /// Rarely needed: scales the outgoing interface fluxes of a cell that would go negative (exactly
+  /// conservative; repeated until no cell is negative, since a scaled flux starves its receiver).
+  void keep_depth_positive(const State& w, int first, int end) {
+    for (int sweep = 0; sweep <= end - first; ++sweep) {
+      bool changed = false;
+      for (int i = first; i < end; ++i) {
+        if (h_new_[i] >= 0.0) continue;
+        const double in = std::max(phi_[i - 1], 0.0) + std::max(-phi_[i], 0.0);
+        const double out = std::max(-phi_[i - 1], 0.0) + std::max(phi_[i], 0.0);
+        const double scale = out > 0.0 ? std::clamp((w.h[i] + in) / out, 0.0, 1.0) : 0.0;
+        if (phi_[i - 1] < 0.0) phi_[i - 1] *= scale;
+        if (phi_[i] > 0.0) phi_[i] *= scale;
+        for (int j = std::max(first, i - 1); j <= std::min(end - 1, i + 1); ++j)
+          h_new_[j] = w.h[j] - (phi_[j] - phi_[j - 1]);
+        h_new_[i] = std::max(h_new_[i], 0.0);  // what is left is round-off
+        changed = true;
+      }
+      if (!changed) break;
+    }
+  }
+
+  SavageHutter sh_;
+  int n_;
+  double max_speed_ = 0.0;
+  Eigen::ArrayXd dh_, dm_;          // limited differences of the cell averages
+  Eigen::ArrayXd beta_;             // K g cos(zeta) of each cell for the predictor's Jacobian
+  Eigen::ArrayXd hp_, mp_, up_;     // half-step values at the centres
+  Eigen::ArrayXd flux_;             // lambda m^{n+1/2}: mass through each centre, per dx
+  Eigen::ArrayXd hs_, ms_;          // staggered cell averages at t + dt
+  Eigen::ArrayXd dhs_, dms_;        // their limited differences
+  Eigen::ArrayXd phi_;              // mass through the interfaces x_{k+1/2}, per dx
+  Eigen::ArrayXd h_new_, m_new_;
+  Eigen::ArrayXd speed_;            // |u| + sqrt(beta h) per cell, for the CFL bound
+};
+
+}  // namespace chute

@@ -1,0 +1,358 @@
+/// HDF5 output: write and read a chute::Result. The only header that includes HDF5.
+///
+/// Layout (netCDF-4 compatible, opens with xarray.open_dataset(path, engine="h5netcdf")):
+///   /x     float64 (x)        dimension scale "x",    units m
+///   /time  float64 (time)     dimension scale "time", units s
+///   /h, /u float64 (time, x)  row-major, scales attached
+///   /series/time  float64 (time), dimension scale "time" of the group, units s
+///   /series/{volume, released, outflow, u_max, x_u_max, h_wall, front}  float64 (time)
+///   root attributes: scenario, chute_version, message (scalar variable-length UTF-8 strings),
+///                    steps, cells (int64), complete (int8, 0 or 1)
+/// Not thread-safe: the serial HDF5 library must not be used from two threads at once.
+#pragma once
+
+#include <hdf5.h>
+#include <hdf5_hl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "chute/result.hpp"
+
+namespace chute {
+
+struct OutputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+namespace h5detail {
+
+/// The HDF5 error stack as "outermost (innermost)", or "" when empty.
+inline std::string stack_text() {
+  std::vector<std::string> msgs;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, [](unsigned, const H5E_error2_t* e, void* out) -> herr_t {
+    if (e->desc && *e->desc) static_cast<std::vector<std::string>*>(out)->push_back(e->desc);
+    return 0;
+  }, &msgs);
+  if (msgs.empty()) return "";
+  return msgs.size() == 1 ? msgs[0] : msgs.front() + " (" + msgs.back() + ")";
+}
+
+[[noreturn]] inline void fail(const std::string& what) {
+  const std::string detail = stack_text();
+  throw std::runtime_error(detail.empty() ? what : what + ": " + detail);
+}
+
+inline herr_t check(herr_t status, const std::string& what) {
+  if (status < 0) fail(what);
+  return status;
+}
+
+/// Owns one hid_t and closes it with the matching H5?close.
+class Handle {
+ public:
+  Handle(hid_t id, herr_t (*close)(hid_t), const std::string& what) : id_(id), close_(close) {
+    if (id_ < 0) fail(what);
+  }
+  Handle(Handle&& o) noexcept : id_(std::exchange(o.id_, -1)), close_(o.close_) {}
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  Handle& operator=(Handle&&) = delete;
+  ~Handle() {
+    if (id_ >= 0) close_(id_);
+  }
+  operator hid_t() const { return id_; }
+  /// Close now and report failure (for files: the final flush happens here).
+  void close(const std::string& what) { check(close_(std::exchange(id_, -1)), what); }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+/// Turns off HDF5's automatic error printing for the lifetime of the object.
+class QuietErrors {
+ public:
+  QuietErrors() {
+    H5Eget_auto2(H5E_DEFAULT, &fn_, &data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~QuietErrors() { H5Eset_auto2(H5E_DEFAULT, fn_, data_); }
+  QuietErrors(const QuietErrors&) = delete;
+  QuietErrors& operator=(const QuietErrors&) = delete;
+
+ private:
+  H5E_auto2_t fn_ = nullptr;
+  void* data_ = nullptr;
+};
+
+inline Handle utf8_string_type() {
+  Handle t(H5Tcopy(H5T_C_S1), H5Tclose, "cannot create string type");
+  check(H5Tset_size(t, H5T_VARIABLE), "cannot create string type");
+  check(H5Tset_cset(t, H5T_CSET_UTF8), "cannot create string type");
+  return t;
+}
+
+/// Scalar attribute of file type ftype from a value of memory type mtype.
+inline void put_attr(hid_t obj, const char* name, hid_t ftype, hid_t mtype, const void* value) {
+  const std::string what = std::string("cannot write attribute '") + name + "'";
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose, what);
+  Handle a(H5Acreate2(obj, name, ftype, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose, what);
+  check(H5Awrite(a, mtype, value), what);
+}
+
+inline void put_attr(hid_t obj, const char* name, const std::string& s) {
+  const char* p = s.c_str();
+  const Handle type = utf8_string_type();
+  put_attr(obj, name, type, type, &p);
+}
+
+/// Write a float64 dataset of shape dims (data row-major) with units and long_name attributes.
+inline Handle put_dataset(hid_t loc, const char* name, const std::vector<hsize_t>& dims,
+                          const double* data, const char* units, const char* long_name) {
+  const std::string what = std::string("cannot write dataset '") + name + "'";
+  Handle space(H5Screate_simple(int(dims.size()), dims.data(), nullptr), H5Sclose, what);
+  Handle d(H5Dcreate2(loc, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+           H5Dclose, what);
+  if (H5Sget_simple_extent_npoints(space) > 0)
+    check(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), what);
+  put_attr(d, "units", std::string(units));
+  put_attr(d, "long_name", std::string(long_name));
+  return d;
+}
+
+/// The series columns in file order: name, member, units, long_name.
+struct Column {
+  const char* name;
+  std::vector<double> Series::*member;
+  const char* units;
+  const char* long_name;
+};
+inline const std::vector<Column>& series_columns() {
+  static const std::vector<Column> cols = {
+      {"time", &Series::time, "s", "time of the series sample"},
+      {"volume", &Series::volume, "m3", "volume in the channel"},
+      {"released", &Series::released, "m3", "volume released through the upstream boundary"},
+      {"outflow", &Series::outflow, "m3", "volume that left through the boundaries"},
+      {"u_max", &Series::u_max, "m s-1", "largest speed over wet cells"},
+      {"x_u_max", &Series::x_u_max, "m", "position of u_max"},
+      {"h_wall", &Series::h_wall, "m", "depth in the cell next to the downstream end"},
+      {"front", &Series::front, "m", "downslope-most wet point (0 when dry)"}};
+  return cols;
+}
+
+inline void validate(const Result& r) {
+  const auto nt = Eigen::Index(r.time.size()), nx = r.x.size();
+  if (r.h.rows() != nt || r.h.cols() != nx || r.u.rows() != nt || r.u.cols() != nx)
+    throw std::runtime_error("h and u must be (snapshots, cells)");
+  for (const auto& c : series_columns())
+    if ((r.series.*c.member).size() != r.series.size())
+      throw std::runtime_error(std::string("series '") + c.name + "' has the wrong length");
+}
+
+/// File or group creation property list that tracks creation order (keeps variables and
+/// attributes in the order written).
+inline Handle ordered(hid_t cls) {
+  Handle p(H5Pcreate(cls), H5Pclose, "cannot create property list");
+  const unsigned order = H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED;
+  check(H5Pset_link_creation_order(p, order), "cannot set link creation order");
+  check(H5Pset_attr_creation_order(p, order), "cannot set attribute creation order");
+  return p;
+}
+
+inline void write_contents(hid_t file, const Result& r, const std::string& version) {
+  using RowMajor = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const hsize_t nt = r.time.size(), nx = hsize_t(r.x.size()), ns = r.series.size();
+  Handle x = put_dataset(file, "x", {nx}, r.x.data(), "m", "cell centre, along the bed from the gate");
+  Handle t = put_dataset(file, "time", {nt}, r.time.data(), "s", "snapshot time");
+  check(H5DSset_scale(x, "x"), "cannot make 'x' a dimension scale");
+  check(H5DSset_scale(t, "time"), "cannot make 'time' a dimension scale");
+  const RowMajor h = r.h, u = r.u;
+  for (auto [name, data, units, long_name] :
+       {std::tuple{"h", h.data(), "m", "bed-normal flow depth"},
+        std::tuple{"u", u.data(), "m s-1", "depth-averaged velocity along the bed"}}) {
+    Handle d = put_dataset(file, name, {nt, nx}, data, units, long_name);
+    check(H5DSattach_scale(d, t, 0), "cannot attach 'time' to " + std::string(name));
+    check(H5DSattach_scale(d, x, 1), "cannot attach 'x' to " + std::string(name));
+  }
+
+  Handle g(H5Gcreate2(file, "series", H5P_DEFAULT, ordered(H5P_GROUP_CREATE), H5P_DEFAULT),
+           H5Gclose, "cannot create group 'series'");
+  std::vector<Handle> cols;
+  for (const auto& c : series_columns())
+    cols.push_back(put_dataset(g, c.name, {ns}, (r.series.*c.member).data(), c.units, c.long_name));
+  check(H5DSset_scale(cols[0], "time"), "cannot make 'series/time' a dimension scale");
+  for (std::size_t i = 1; i < cols.size(); ++i)
+    check(H5DSattach_scale(cols[i], cols[0], 0), "cannot attach 'series/time'");
+
+  const long long cells = r.x.size();
+  const signed char complete = r.complete ? 1 : 0;
+  put_attr(file, "scenario", r.scenario_toml);
+  put_attr(file, "chute_version", version);
+  put_attr(file, "steps", H5T_STD_I64LE, H5T_NATIVE_LLONG, &r.steps);
+  put_attr(file, "cells", H5T_STD_I64LE, H5T_NATIVE_LLONG, &cells);
+  put_attr(file, "complete", H5T_STD_I8LE, H5T_NATIVE_SCHAR, &complete);
+  put_attr(file, "message", r.message);
+}
+
+/// Why files cannot be created in the folder of `path`, or "" if they can.
+inline std::string why_not_writable(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path p(path), dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return "folder '" + dir.string() + "' does not exist";
+  if (::access(dir.c_str(), W_OK | X_OK) != 0) return "folder '" + dir.string() + "' is not writable";
+  return "";
+}
+
+// ---- reading ----
+
+inline Handle open_attr(hid_t obj, const char* name) {
+  if (H5Aexists(obj, name) <= 0) throw std::runtime_error(std::string("missing attribute '") + name + "'");
+  const std::string what = std::string("cannot read attribute '") + name + "'";
+  Handle a(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose, what);
+  Handle space(H5Aget_space(a), H5Sclose, what);
+  if (H5Sget_simple_extent_npoints(space) != 1)
+    throw std::runtime_error(std::string("attribute '") + name + "' is not a single value");
+  return a;
+}
+
+inline std::string get_string(hid_t obj, const char* name) {
+  const std::string what = std::string("cannot read string attribute '") + name + "'";
+  Handle a = open_attr(obj, name);
+  Handle ftype(H5Aget_type(a), H5Tclose, what);
+  if (H5Tget_class(ftype) != H5T_STRING) throw std::runtime_error(what + ": not a string");
+  Handle mtype(H5Tget_native_type(ftype, H5T_DIR_DEFAULT), H5Tclose, what);
+  if (H5Tis_variable_str(ftype) > 0) {
+    char* p = nullptr;
+    check(H5Aread(a, mtype, &p), what);
+    std::string s = p ? p : "";
+    H5free_memory(p);
+    return s;
+  }
+  std::string s(H5Tget_size(ftype), '\0');
+  check(H5Aread(a, mtype, s.data()), what);
+  s.resize(std::strlen(s.c_str()));  // fixed-length strings may be NUL-padded
+  return s;
+}
+
+inline long long get_int(hid_t obj, const char* name) {
+  Handle a = open_attr(obj, name);
+  Handle type(H5Aget_type(a), H5Tclose, "cannot read attribute type");
+  if (H5Tget_class(type) != H5T_INTEGER)
+    throw std::runtime_error(std::string("attribute '") + name + "' is not an integer");
+  long long v = 0;
+  check(H5Aread(a, H5T_NATIVE_LLONG, &v), std::string("cannot read attribute '") + name + "'");
+  return v;
+}
+
+/// Read a numeric dataset of the given rank as float64; shape goes to dims.
+inline std::vector<double> get_dataset(hid_t loc, const std::string& path, const char* name, int rank,
+                                       std::vector<hsize_t>& dims) {
+  if (H5Lexists(loc, name, H5P_DEFAULT) <= 0) throw std::runtime_error("missing dataset '" + path + "'");
+  const std::string what = "cannot read dataset '" + path + "'";
+  Handle d(H5Dopen2(loc, name, H5P_DEFAULT), H5Dclose, what);
+  Handle space(H5Dget_space(d), H5Sclose, what);
+  Handle type(H5Dget_type(d), H5Tclose, what);
+  if (H5Tget_class(type) != H5T_FLOAT && H5Tget_class(type) != H5T_INTEGER)
+    throw std::runtime_error("dataset '" + path + "' is not numeric");
+  if (H5Sget_simple_extent_ndims(space) != rank)
+    throw std::runtime_error("dataset '" + path + "' has rank " +
+                             std::to_string(H5Sget_simple_extent_ndims(space)) + ", expected " +
+                             std::to_string(rank));
+  dims.assign(std::size_t(rank), 0);
+  check(H5Sget_simple_extent_dims(space, dims.data(), nullptr), what);
+  std::vector<double> v(std::size_t(H5Sget_simple_extent_npoints(space)));
+  if (!v.empty()) check(H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), what);
+  return v;
+}
+
+inline Result read_contents(hid_t file) {
+  using RowMajor = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  Result r;
+  std::vector<hsize_t> dx, dt, dh, du;
+  const std::vector<double> x = get_dataset(file, "x", "x", 1, dx);
+  r.x = Eigen::Map<const Eigen::ArrayXd>(x.data(), Eigen::Index(x.size()));
+  r.time = get_dataset(file, "time", "time", 1, dt);
+  const std::vector<double> h = get_dataset(file, "h", "h", 2, dh), u = get_dataset(file, "u", "u", 2, du);
+  const std::vector<hsize_t> expect = {dt[0], dx[0]};
+  if (dh != expect || du != expect) throw std::runtime_error("h and u must have shape (time, x)");
+  const auto nt = Eigen::Index(dt[0]), nx = Eigen::Index(dx[0]);
+  r.h = Eigen::Map<const RowMajor>(h.data(), nt, nx);
+  r.u = Eigen::Map<const RowMajor>(u.data(), nt, nx);
+
+  if (H5Lexists(file, "series", H5P_DEFAULT) <= 0) throw std::runtime_error("missing group 'series'");
+  Handle g(H5Gopen2(file, "series", H5P_DEFAULT), H5Gclose, "cannot open group 'series'");
+  for (const auto& c : series_columns()) {
+    std::vector<hsize_t> d;
+    r.series.*c.member = get_dataset(g, std::string("series/") + c.name, c.name, 1, d);
+    if (d[0] != r.series.size()) throw std::runtime_error("series datasets differ in length");
+  }
+
+  r.scenario_toml = get_string(file, "scenario");
+  r.message = get_string(file, "message");
+  r.steps = get_int(file, "steps");
+  r.complete = get_int(file, "complete") != 0;
+  return r;
+}
+
+}  // namespace h5detail
+
+/// Check before a run that `path` can be written: its folder exists and is writable.
+inline void check_writable(const std::string& path) {
+  std::string why = h5detail::why_not_writable(path);
+  std::error_code ec;
+  if (why.empty() && std::filesystem::is_directory(path, ec)) why = "it is a folder";
+  if (!why.empty()) throw OutputError("cannot write '" + path + "': " + why);
+}
+
+/// Write atomically: to "<path>.tmp-<pid>", then rename onto path. On failure the temporary
+/// is removed, `path` is untouched, and OutputError names the path and the problem.
+inline void write_result(const std::string& path, const Result& r, const std::string& chute_version) {
+  using namespace h5detail;
+  const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
+  try {
+    validate(r);
+    if (const std::string why = why_not_writable(path); !why.empty()) throw std::runtime_error(why);
+    {
+      QuietErrors quiet;
+      Handle fcpl = ordered(H5P_FILE_CREATE);
+      Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT), H5Fclose,
+                  "cannot create '" + tmp + "'");
+      write_contents(file, r, chute_version);
+      file.close("cannot finish '" + tmp + "'");
+    }
+    if (std::rename(tmp.c_str(), path.c_str()) != 0)
+      throw std::runtime_error("cannot rename '" + tmp + "' onto it: " + std::strerror(errno));
+  } catch (const std::exception& e) {
+    std::remove(tmp.c_str());
+    throw OutputError("cannot write '" + path + "': " + e.what());
+  }
+}
+
+/// Read a file written by write_result. Anything else (missing, truncated, not HDF5, missing
+/// datasets or attributes) throws OutputError naming the path and the problem.
+inline Result read_result(const std::string& path) {
+  using namespace h5detail;
+  try {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) throw std::runtime_error("no such file");
+    if (std::filesystem::is_directory(path, ec)) throw std::runtime_error("it is a folder");
+    QuietErrors quiet;
+    if (H5Fis_hdf5(path.c_str()) <= 0) fail("not an HDF5 file");
+    Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "cannot open as HDF5");
+    return read_contents(file);
+  } catch (const std::exception& e) {
+    throw OutputError("cannot read '" + path + "': " + e.what());
+  }
+}
+
+}  // namespace chute

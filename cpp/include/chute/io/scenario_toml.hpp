@@ -1,0 +1,615 @@
+/// Scenario files: TOML text <-> chute::Scenario, with range checks and `--set key=value` overrides.
+/// One table of key specs (scenario_io::specs) drives reading, checking, writing and the key list.
+/// Every error is a ScenarioError with a one-line, user-facing message "<source>: <what>; allowed ...".
+#pragma once
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iterator>
+#include <limits>
+#include <numeric>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "chute/scenario.hpp"
+
+#include "chute/limiters.hpp"
+
+namespace chute {
+
+struct ScenarioError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+namespace scenario_io {
+
+constexpr double inf = std::numeric_limits<double>::infinity();
+constexpr std::int64_t max_cells = 200'000'000;
+
+// --- text helpers ---
+
+/// Shortest text that reads back as v, for messages: "0.45", "40", "1e-06".
+inline std::string number(double v) {
+  char buf[64];
+  const double a = std::fabs(v);
+  const auto format = a == 0 || (a >= 1e-4 && a < 1e15) ? std::chars_format::fixed : std::chars_format::general;
+  return std::string(buf, std::to_chars(buf, buf + sizeof buf, v, format).ptr);
+}
+
+/// The same as a TOML float ("40.0"), so it reads back as a float.
+inline std::string toml_float(double v) {
+  std::string s = number(v);
+  return s.find_first_of(".en") == std::string::npos ? s + ".0" : s;  // 'n': inf, nan
+}
+
+inline std::string float_list(const std::vector<double>& values) {
+  std::string out;
+  for (double v : values) out += (out.empty() ? "" : ", ") + toml_float(v);
+  return "[" + out + "]";
+}
+
+inline std::string toml_string(std::string_view s) {
+  std::ostringstream os;
+  os << toml::toml_formatter(toml::value<std::string>(std::string(s)), toml::format_flags::none);
+  return os.str();
+}
+
+/// A node as it would be written in TOML, for messages.
+inline std::string text(const toml::node& n) {
+  if (const auto* f = n.as_floating_point()) return toml_float(f->get());
+  if (const auto* a = n.as_array()) {
+    std::string out;
+    for (const auto& e : *a) out += (out.empty() ? "" : ", ") + text(e);
+    return "[" + out + "]";
+  }
+  if (n.is_table()) return "{...}";
+  std::ostringstream os;
+  os << toml::toml_formatter(n, toml::format_flags::none);
+  return os.str();
+}
+
+inline std::string describe(const toml::node& n) {
+  std::ostringstream os;
+  os << n.type() << ' ' << text(n);
+  return os.str();
+}
+
+inline std::string leaf(const std::string& key) { return key.substr(key.rfind('.') + 1); }
+
+inline std::string trim(const std::string& s) {
+  const auto first = s.find_first_not_of(" \t"), last = s.find_last_not_of(" \t");
+  return first == std::string::npos ? "" : s.substr(first, last - first + 1);
+}
+
+inline std::size_t edit_distance(std::string_view a, std::string_view b) {  // Levenshtein
+  std::vector<std::size_t> row(b.size() + 1);
+  std::iota(row.begin(), row.end(), std::size_t{0});
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+      diagonal = above;
+    }
+  }
+  return row.back();
+}
+
+/// " (did you mean 'x'?)" for the closest of `names` within 3 edits, else "".
+template <class Names>
+std::string did_you_mean(std::string_view word, const Names& names) {
+  std::string best;
+  std::size_t best_distance = std::min<std::size_t>(4, word.size());
+  for (const auto& name : names) {
+    if (const auto d = edit_distance(word, name); d < best_distance) {
+      best = name;
+      best_distance = d;
+    }
+  }
+  return best.empty() ? "" : " (did you mean '" + best + "'?)";
+}
+
+// --- errors ---
+
+[[noreturn]] inline void fail(const std::string& where, const std::string& what) {
+  throw ScenarioError(where + ": " + what);
+}
+
+[[noreturn]] inline void wrong_type(const std::string& where, const std::string& key, const std::string& expected,
+                                    const toml::node& n) {
+  fail(where, key + " must be " + expected + ", got " + describe(n));
+}
+
+template <class Names>
+[[noreturn]] void not_allowed(const std::string& where, const std::string& key, const std::string& value,
+                              const std::string& noun, const Names& allowed, const std::string& also = "") {
+  std::string list;
+  for (const auto& name : allowed) list += (list.empty() ? "" : ", ") + std::string(name);
+  fail(where, key + " = " + toml_string(value) + " is not " + noun + ": allowed " + list + also +
+                  did_you_mean(value, allowed));
+}
+
+/// An interval of allowed values, built as gt(0).le(0.5) and printed as "0 < cfl <= 0.5".
+struct Range {
+  double lo = -inf, hi = inf;
+  bool lo_closed = false, hi_closed = false;
+
+  Range lt(double v) const { return {lo, v, lo_closed, false}; }
+  Range le(double v) const { return {lo, v, lo_closed, true}; }
+  bool contains(double v) const { return (lo_closed ? v >= lo : v > lo) && (hi_closed ? v <= hi : v < hi); }
+  std::string allowed(const std::string& name) const {
+    const std::string high = (hi_closed ? " <= " : " < ") + number(hi);
+    if (lo > -inf && hi < inf) return number(lo) + (lo_closed ? " <= " : " < ") + name + high;
+    if (lo > -inf) return name + (lo_closed ? " >= " : " > ") + number(lo);
+    if (hi < inf) return name + high;
+    return "any finite " + name;
+  }
+};
+inline Range gt(double v) { return {v, inf, false, false}; }
+inline Range ge(double v) { return {v, inf, true, false}; }
+inline Range any() { return {}; }
+
+inline void check_number(const std::string& where, const std::string& key, double v, const Range& range) {
+  const char* why = !std::isfinite(v) ? " is not a finite number" : !range.contains(v) ? " is out of range" : nullptr;
+  if (why) fail(where, key + " = " + number(v) + why + ": allowed " + range.allowed(leaf(key)));
+}
+
+/// Where a key's value came from: the file, or a `--set` override (named "--set key").
+struct Origin {
+  std::string source;
+  std::set<std::string> overridden;
+  std::string operator()(const std::string& key) const { return overridden.count(key) ? "--set " + key : source; }
+};
+
+// --- key specs ---
+
+struct KeySpec {
+  std::string section, name;
+  std::function<void(Scenario&, const toml::node&, const std::string& where)> read;  // type checks, conversion
+  std::function<std::string(const Scenario&)> write;                                 // the value as TOML text
+  std::function<void(const Scenario&, const std::string& where)> check;              // this key's value checks
+  std::string key() const { return section + "." + name; }
+};
+
+inline double read_number(const toml::node& n, const std::string& where, const std::string& key) {
+  if (const auto* f = n.as_floating_point()) return f->get();
+  if (const auto* i = n.as_integer()) return static_cast<double>(i->get());
+  wrong_type(where, key, "a number", n);
+}
+
+inline const std::string& read_string(const toml::node& n, const std::string& where, const std::string& key) {
+  if (const auto* s = n.as_string()) return s->get();
+  wrong_type(where, key, "a string", n);
+}
+
+template <class E>
+using Names = std::vector<std::pair<std::string_view, E>>;
+inline Names<Friction> names(Friction) { return {{"coulomb", Friction::coulomb}, {"none", Friction::none}}; }
+inline Names<InitialKind> names(InitialKind) {
+  return {{"dry", InitialKind::dry}, {"dam-break", InitialKind::dam_break}, {"block", InitialKind::block}};
+}
+inline Names<BoundaryKind> names(BoundaryKind) {
+  return {{"inflow", BoundaryKind::inflow}, {"wall", BoundaryKind::wall}, {"outflow", BoundaryKind::outflow}};
+}
+
+// `get` is a generic lambda returning the field of a (const) Scenario, see CHUTE_KEY below.
+template <class Get>
+KeySpec real(const std::string& section, const std::string& name, Get get, Range range) {
+  const std::string key = section + "." + name;
+  return {section, name,
+          [=](Scenario& s, const toml::node& n, const std::string& where) { get(s) = read_number(n, where, key); },
+          [=](const Scenario& s) { return toml_float(get(s)); },
+          [=](const Scenario& s, const std::string& where) { check_number(where, key, get(s), range); }};
+}
+
+template <class Get>
+KeySpec boolean(const std::string& section, const std::string& name, Get get) {
+  const std::string key = section + "." + name;
+  return {section, name,
+          [=](Scenario& s, const toml::node& n, const std::string& where) {
+            if (!n.is_boolean()) wrong_type(where, key, "true or false", n);
+            get(s) = n.as_boolean()->get();
+          },
+          [=](const Scenario& s) { return std::string(get(s) ? "true" : "false"); },
+          [](const Scenario&, const std::string&) {}};
+}
+
+/// An enum written as one of its names; `allowed` restricts the names (default: all).
+template <class Get>
+KeySpec choice(const std::string& section, const std::string& name, Get get, const std::string& noun,
+               std::vector<std::string_view> allowed = {}) {
+  using E = std::decay_t<decltype(get(std::declval<Scenario&>()))>;
+  if (allowed.empty())
+    for (const auto& entry : names(E{})) allowed.push_back(entry.first);
+  const std::string key = section + "." + name;
+  const auto name_of = [](E e) {
+    for (const auto& entry : names(E{}))
+      if (entry.second == e) return entry.first;
+    return std::string_view("?");
+  };
+  return {section, name,
+          [=](Scenario& s, const toml::node& n, const std::string& where) {
+            const std::string& value = read_string(n, where, key);
+            if (std::find(allowed.begin(), allowed.end(), value) == allowed.end())
+              not_allowed(where, key, value, noun, allowed);
+            for (const auto& entry : names(E{}))
+              if (entry.first == value) get(s) = entry.second;
+          },
+          [=](const Scenario& s) { return toml_string(name_of(get(s))); },
+          [=](const Scenario& s, const std::string& where) {
+            const std::string_view value = name_of(get(s));
+            if (std::find(allowed.begin(), allowed.end(), value) == allowed.end())
+              not_allowed(where, key, std::string(value), noun, allowed);
+          }};
+}
+
+/// "savage-hutter", "hydrostatic" or a fixed K (a number > 0).
+inline KeySpec earth_pressure() {
+  const std::string key = "physics.earth_pressure", or_number = " or a number K > 0";
+  const std::vector<std::string_view> models{"savage-hutter", "hydrostatic"};
+  return {"physics", "earth_pressure",
+          [=](Scenario& s, const toml::node& n, const std::string& where) {
+            auto& p = s.physics;
+            if (n.is_number()) {
+              p.earth_pressure = EarthPressure::fixed;
+              p.fixed_k = read_number(n, where, key);
+              return;
+            }
+            if (!n.is_string()) wrong_type(where, key, "\"savage-hutter\", \"hydrostatic\"" + or_number, n);
+            const std::string& model = n.as_string()->get();
+            if (model == models[0])
+              p.earth_pressure = EarthPressure::savage_hutter;
+            else if (model == models[1])
+              p.earth_pressure = EarthPressure::hydrostatic;
+            else
+              not_allowed(where, key, model, "an earth pressure model", models, or_number);
+          },
+          [=](const Scenario& s) {
+            const auto& p = s.physics;
+            if (p.earth_pressure == EarthPressure::fixed) return toml_float(p.fixed_k);
+            return toml_string(models[p.earth_pressure == EarthPressure::savage_hutter ? 0 : 1]);
+          },
+          [=](const Scenario& s, const std::string& where) {
+            const auto& p = s.physics;
+            if (p.earth_pressure == EarthPressure::fixed && !(std::isfinite(p.fixed_k) && p.fixed_k > 0))
+              fail(where, key + " = " + number(p.fixed_k) + " is out of range: allowed savage-hutter, hydrostatic" +
+                              or_number);
+          }};
+}
+
+/// `snapshots` = 0: not known yet, so no memory estimate.
+inline void check_cells(const std::string& where, std::int64_t cells, std::size_t snapshots) {
+  if (cells >= 10 && cells <= max_cells) return;
+  std::string why = " is out of range";
+  if (cells > max_cells && snapshots > 0)
+    why += " (about " + std::to_string(std::llround(double(cells) * (200.0 + 16.0 * double(snapshots)) / 1e9)) +
+           " GB of memory: 200 bytes per cell for the state plus 16 bytes per cell for each of " +
+           std::to_string(snapshots) + " snapshots)";
+  fail(where, "numerics.cells = " + std::to_string(cells) + why + ": allowed 10 <= cells <= " +
+                  std::to_string(max_cells));
+}
+
+inline std::size_t snapshots(const Scenario& s) { return s.output.times.size() + 1; }  // + t_end
+
+inline KeySpec cells() {
+  return {"numerics", "cells",
+          [](Scenario& s, const toml::node& n, const std::string& where) {
+            if (!n.is_integer()) wrong_type(where, "numerics.cells", "an integer", n);
+            const std::int64_t value = n.as_integer()->get();
+            if (value < std::numeric_limits<int>::min() || value > std::numeric_limits<int>::max())
+              check_cells(where, value, 0);
+            s.numerics.cells = static_cast<int>(value);
+          },
+          [](const Scenario& s) { return std::to_string(s.numerics.cells); },
+          [](const Scenario& s, const std::string& where) { check_cells(where, s.numerics.cells, snapshots(s)); }};
+}
+
+inline KeySpec limiter() {
+  const std::string key = "numerics.limiter";
+  return {"numerics", "limiter",
+          [=](Scenario& s, const toml::node& n, const std::string& where) {
+            s.numerics.limiter = read_string(n, where, key);
+          },
+          [](const Scenario& s) { return toml_string(s.numerics.limiter); },
+          [=](const Scenario& s, const std::string& where) {
+            const auto allowed = limiter_names();
+            if (std::find(allowed.begin(), allowed.end(), s.numerics.limiter) == allowed.end())
+              not_allowed(where, key, s.numerics.limiter, "a limiter", allowed);
+          }};
+}
+
+inline KeySpec hydrograph() {
+  const std::string key = "inflow.hydrograph", row_type = "an array of 3 numbers [time, depth, velocity]";
+  return {"inflow", "hydrograph",
+          [=](Scenario& s, const toml::node& n, const std::string& where) {
+            if (!n.is_array()) wrong_type(where, key, "an array of [time, depth, velocity] rows", n);
+            s.inflow.hydrograph.clear();
+            for (const auto& row : *n.as_array()) {
+              const std::string item = key + "[" + std::to_string(s.inflow.hydrograph.size()) + "]";
+              const auto* r = row.as_array();
+              if (!r || r->size() != 3 || !std::all_of(r->begin(), r->end(), [](auto& x) { return x.is_number(); }))
+                wrong_type(where, item, row_type, row);
+              s.inflow.hydrograph.push_back(
+                  {read_number((*r)[0], where, item), read_number((*r)[1], where, item), read_number((*r)[2], where, item)});
+            }
+          },
+          [](const Scenario& s) {
+            std::string out;
+            for (const auto& p : s.inflow.hydrograph) out += "  " + float_list({p.time, p.depth, p.velocity}) + ",\n";
+            return out.empty() ? std::string("[]") : "[\n" + out + "]";
+          },
+          [=](const Scenario& s, const std::string& where) {
+            const auto& rows = s.inflow.hydrograph;
+            for (std::size_t i = 0; i < rows.size(); ++i) {
+              const auto& p = rows[i];
+              const char* why = !(std::isfinite(p.time) && std::isfinite(p.depth) && std::isfinite(p.velocity))
+                                    ? "has a value that is not a finite number"
+                                : p.time < 0                         ? "starts before time 0"
+                                : i > 0 && !(p.time > rows[i - 1].time) ? "is not later than the row before"
+                                : p.depth < 0                        ? "has a negative depth"
+                                : p.velocity < 0                     ? "has a negative velocity"
+                                                                     : nullptr;
+              if (why)
+                fail(where, key + "[" + std::to_string(i) + "] = " + float_list({p.time, p.depth, p.velocity}) + " " +
+                                why + ": allowed rows [time, depth, velocity] with times >= 0 strictly increasing, " +
+                                "depth >= 0, velocity >= 0");
+            }
+          }};
+}
+
+inline KeySpec times() {
+  const std::string key = "output.times";
+  const auto item = [key](std::size_t i) { return key + "[" + std::to_string(i) + "]"; };
+  return {"output", "times",
+          [=](Scenario& s, const toml::node& n, const std::string& where) {
+            if (!n.is_array()) wrong_type(where, key, "an array of numbers", n);
+            if (n.as_array()->empty()) fail(where, key + " must not be empty; omit it for the paper's panel times");
+            s.output.times.clear();
+            for (const auto& t : *n.as_array()) s.output.times.push_back(read_number(t, where, item(s.output.times.size())));
+          },
+          [](const Scenario& s) { return float_list(s.output.times); },
+          [=](const Scenario& s, const std::string& where) {
+            const auto& t = s.output.times;
+            for (std::size_t i = 0; i < t.size(); ++i) {
+              const char* why = !std::isfinite(t[i])                ? " is not a finite number"
+                                : t[i] < 0 || t[i] > s.output.t_end ? " is out of range"
+                                : i > 0 && !(t[i] > t[i - 1])       ? " is not later than the time before"
+                                                                    : nullptr;
+              if (why)
+                fail(where, item(i) + " = " + number(t[i]) + why +
+                                ": allowed strictly increasing times with 0 <= t <= output.t_end = " +
+                                number(s.output.t_end));
+            }
+          }};
+}
+
+// "section", "name", and a getter that works on Scenario& and const Scenario&.
+#define CHUTE_KEY(section, name) #section, #name, [](auto& s) -> auto& { return s.section.name; }
+
+/// Every key, in file order. Keys whose range depends on other keys are finished in check_relations.
+inline const std::vector<KeySpec>& specs() {
+  static const std::vector<KeySpec> table{
+      real(CHUTE_KEY(channel, length), gt(0).le(1e5)),
+      real(CHUTE_KEY(channel, slope), gt(-90).lt(90)),
+      real(CHUTE_KEY(channel, width), gt(0)),
+      real(CHUTE_KEY(material, internal_friction), gt(0).lt(90)),
+      real(CHUTE_KEY(material, bed_friction), ge(0).lt(90)),
+      real(CHUTE_KEY(material, density), gt(0)),
+      earth_pressure(),
+      choice(CHUTE_KEY(physics, friction), "a friction law"),
+      boolean(CHUTE_KEY(physics, net_driving)),
+      real(CHUTE_KEY(physics, gravity), gt(0)),
+      choice(CHUTE_KEY(initial, kind), "an initial state"),
+      real(CHUTE_KEY(initial, position), any()),
+      real(CHUTE_KEY(initial, depth_left), ge(0)),
+      real(CHUTE_KEY(initial, depth_right), ge(0)),
+      real(CHUTE_KEY(initial, from), any()),
+      real(CHUTE_KEY(initial, to), any()),
+      real(CHUTE_KEY(initial, depth), ge(0)),
+      real(CHUTE_KEY(initial, velocity), any()),
+      real(CHUTE_KEY(inflow, depth), gt(0)),
+      real(CHUTE_KEY(inflow, velocity), ge(0)),
+      real(CHUTE_KEY(inflow, volume), ge(0)),
+      hydrograph(),
+      choice(CHUTE_KEY(boundary, upstream), "an upstream boundary"),
+      choice(CHUTE_KEY(boundary, downstream), "a downstream boundary", {"wall", "outflow"}),
+      cells(),
+      limiter(),
+      real(CHUTE_KEY(numerics, cfl), gt(0).le(0.5)),
+      real(CHUTE_KEY(numerics, dry_depth), gt(0).lt(1)),
+      real(CHUTE_KEY(output, t_end), gt(0)),
+      times(),
+      real(CHUTE_KEY(output, series_interval), ge(0)),
+      real(CHUTE_KEY(output, front_depth), gt(0)),
+  };
+  return table;
+}
+
+#undef CHUTE_KEY
+
+inline std::vector<std::string> keys() {
+  std::vector<std::string> out;
+  for (const auto& spec : specs()) out.push_back(spec.key());
+  return out;
+}
+
+inline bool is_section(std::string_view name) {
+  const auto& all = specs();
+  return std::any_of(all.begin(), all.end(), [&](const KeySpec& spec) { return spec.section == name; });
+}
+
+inline const KeySpec* find_spec(const std::string& key) {
+  for (const auto& spec : specs())
+    if (spec.key() == key) return &spec;
+  return nullptr;
+}
+
+/// The closest valid key, else one with the same name in another table (`[numerics] t_end`).
+inline std::string key_hint(const std::string& key) {
+  if (std::string hint = did_you_mean(key, keys()); !hint.empty()) return hint;
+  for (const auto& spec : specs())
+    if (spec.name == leaf(key)) return " (did you mean '" + spec.key() + "'?)";
+  return "";
+}
+
+/// Checks between keys: friction angles, the initial state inside the channel, the inflow volume.
+inline void check_relations(const Scenario& s, const Origin& at) {
+  const auto& m = s.material;
+  if (s.physics.earth_pressure == EarthPressure::savage_hutter && m.bed_friction > m.internal_friction)
+    fail(at("material.bed_friction"),
+         "material.bed_friction = " + number(m.bed_friction) + " exceeds material.internal_friction = " +
+             number(m.internal_friction) +
+             ": the Savage-Hutter earth pressure coefficient is complex for delta > phi; "
+             "allowed 0 <= bed_friction <= internal_friction");
+  const auto& init = s.initial;
+  const std::string length = "channel.length = " + number(s.channel.length);
+  if (init.kind == InitialKind::dam_break) {
+    if (!(init.position >= 0 && init.position <= s.channel.length))
+      fail(at("initial.position"), "initial.position = " + number(init.position) +
+                                       " is outside the channel: allowed 0 <= position <= " + length);
+    if (!(init.depth_left > 0 || init.depth_right > 0))
+      fail(at("initial.depth_left"), "initial.depth_left = 0 and initial.depth_right = 0: a dam break needs "
+                                     "material on one side; allowed depth_left > 0 or depth_right > 0");
+  }
+  if (init.kind == InitialKind::block) {
+    if (!(init.from >= 0 && init.from < init.to && init.to <= s.channel.length))
+      fail(at("initial.from"), "initial.from = " + number(init.from) + " and initial.to = " + number(init.to) +
+                                   " are not a block in the channel: allowed 0 <= from < to <= " + length);
+    if (!(init.depth > 0))
+      fail(at("initial.depth"), "initial.depth = 0 is out of range for a block: allowed depth > 0");
+  }
+  if (s.boundary.upstream == BoundaryKind::inflow && !(s.inflow.volume > 0))
+    fail(at("inflow.volume"), "inflow.volume = 0 is out of range with boundary.upstream = \"inflow\": "
+                              "allowed volume > 0 (litres)");
+}
+
+inline void check_scenario(const Scenario& s, const Origin& origin) {
+  for (const auto& spec : specs()) spec.check(s, origin(spec.key()));
+  check_relations(s, origin);
+}
+
+// --- TOML documents ---
+
+inline toml::table parse_toml(std::string_view text, const std::string& source) {
+  try {
+    return toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    const auto& at = e.source().begin;
+    throw ScenarioError(source + ":" + std::to_string(at.line) + ":" + std::to_string(at.column) +
+                        ": TOML syntax error: " + std::string(e.description()));
+  }
+}
+
+/// Sets one `key=value` in the document; the value is TOML, or else a bare string.
+inline void apply_override(toml::table& root, const std::string& item, Origin& origin) {
+  const auto eq = item.find('=');
+  if (eq == std::string::npos) fail("--set " + item, "expected key=value, e.g. --set numerics.cfl=0.4");
+  const std::string key = trim(item.substr(0, eq)), value = trim(item.substr(eq + 1)), where = "--set " + key;
+  const KeySpec* spec = find_spec(key);
+  if (!spec) fail(where, "unknown key '" + key + "'" + key_hint(key));
+  toml::node& node = root.insert(spec->section, toml::table{}).first->second;
+  if (!node.is_table()) wrong_type(where, spec->section, "a table", node);
+  toml::table& section = *node.as_table();
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {  // not TOML: a bare word
+  }
+  if (toml::node* v = parsed.size() == 1 ? parsed.get("v") : nullptr)
+    v->visit([&](auto& n) { section.insert_or_assign(spec->name, std::move(n)); });
+  else
+    section.insert_or_assign(spec->name, value);
+  origin.overridden.insert(key);
+}
+
+/// Refuses keys and tables that no spec knows, suggesting the closest valid one.
+inline void check_keys(const toml::table& root, const Origin& origin) {
+  std::vector<std::string> sections;
+  for (const auto& spec : specs())
+    if (sections.empty() || sections.back() != spec.section) sections.push_back(spec.section);
+  for (const auto& [name, node] : root) {
+    const std::string section(name.str());
+    const bool known = is_section(section);
+    if (!node.is_table()) {
+      if (known) wrong_type(origin.source, section, "a table", node);
+      fail(origin.source, "unknown key '" + section + "'" + key_hint(section));
+    }
+    for (const auto& entry : *node.as_table()) {
+      const std::string key = section + "." + std::string(entry.first.str());
+      if (find_spec(key)) continue;
+      const std::string hint = key_hint(key);
+      if (hint.empty() && !known) break;  // reported as an unknown table below
+      fail(origin.source, "unknown key '" + key + "'" + hint);
+    }
+    if (!known) fail(origin.source, "unknown table '" + section + "'" + did_you_mean(section, sections));
+  }
+}
+
+}  // namespace scenario_io
+
+/// All valid dotted keys, in file order.
+inline std::vector<std::string> scenario_keys() { return scenario_io::keys(); }
+
+/// Range checks on every key and between keys; throws ScenarioError naming `source`.
+inline void validate(const Scenario& s, std::string_view source = "<scenario>") {
+  scenario_io::check_scenario(s, {std::string(source), {}});
+}
+
+/// Parses TOML text into a validated Scenario. `overrides` are `key=value` strings as given to `--set`.
+/// A missing output.times becomes paper_panel_times(t_end), after overrides.
+inline Scenario parse_scenario(std::string_view toml_text, std::string_view source = "<scenario>",
+                               const std::vector<std::string>& overrides = {}) {
+  using namespace scenario_io;
+  Origin origin{std::string(source), {}};
+  toml::table root = parse_toml(toml_text, origin.source);
+  for (const auto& item : overrides) apply_override(root, item, origin);
+  check_keys(root, origin);
+  Scenario s;
+  for (const auto& spec : specs())
+    if (const toml::node* n = root[spec.section][spec.name].node()) spec.read(s, *n, origin(spec.key()));
+  if (!root["output"]["times"]) s.output.times = paper_panel_times(s.output.t_end);
+  check_scenario(s, origin);
+  return s;
+}
+
+/// Reads and parses a scenario file; messages name `path`.
+inline Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {}) {
+  std::ifstream in(path, std::ios::binary);
+  std::error_code ec;
+  if (!in || std::filesystem::is_directory(path, ec))
+    throw ScenarioError(path + ": cannot read the scenario file: " + (in ? "it is a directory" : std::strerror(errno)));
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (in.bad()) throw ScenarioError(path + ": cannot read the scenario file");
+  return parse_scenario(text, path, overrides);
+}
+
+/// Every key, defaults included, one [section] per struct in file order; parse_scenario(to_toml(s)) == s.
+inline std::string to_toml(const Scenario& s) {
+  std::string out, section;
+  for (const auto& spec : scenario_io::specs()) {
+    if (spec.section != section) {
+      section = spec.section;
+      out += (out.empty() ? "[" : "\n[") + section + "]\n";
+    }
+    out += spec.name + " = " + spec.write(s) + "\n";
+  }
+  return out;
+}
+
+}  // namespace chute

@@ -1,0 +1,107 @@
+/// The scenario: every input of a run as plain data, SI units, angles in degrees.
+/// Defaults are the benchmark of Pudasaini & Kroener (2008), section III: a 2 m chute at 50 deg,
+/// silo inflow h_s = 6 cm, u_s = 0.37 m/s, 15 l through a 10 cm wide channel, phi = 33, delta = 22.
+/// Reading and writing TOML lives in io/scenario_toml.hpp; this header has no dependencies.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace chute {
+
+struct Channel {
+  double length = 2.0;  // m, from the silo gate (x = 0) to the downstream end
+  double slope = 50.0;  // deg, bed inclination zeta
+  double width = 0.10;  // m, converts per-width quantities to volumes
+};
+
+struct Material {
+  double internal_friction = 33.0;  // deg, phi
+  double bed_friction = 22.0;       // deg, delta
+  double density = 1500.0;          // kg/m^3, bulk density (wall force only)
+};
+
+enum class EarthPressure { savage_hutter, hydrostatic, fixed };
+enum class Friction { coulomb, none };
+
+struct PhysicsOptions {
+  EarthPressure earth_pressure = EarthPressure::savage_hutter;
+  double fixed_k = 1.0;    // used when earth_pressure == fixed
+  Friction friction = Friction::coulomb;
+  bool net_driving = true;  // false: the paper's "s = 0" (no along-slope gravity, no friction)
+  double gravity = 9.81;    // m/s^2
+};
+
+enum class InitialKind { dry, dam_break, block };
+
+struct InitialState {
+  InitialKind kind = InitialKind::dry;
+  // dam-break: depth_left for x < position, depth_right for x >= position, uniform velocity
+  double position = 1.0;      // m
+  double depth_left = 0.0;    // m
+  double depth_right = 0.0;   // m
+  // block: depth on [from, to), dry elsewhere
+  double from = 0.0;          // m
+  double to = 0.0;            // m
+  double depth = 0.0;         // m
+  double velocity = 0.0;      // m/s, dam-break and block
+};
+
+/// One row of a silo hydrograph: from time t on, the gate delivers depth h at velocity u.
+struct HydrographPoint {
+  double time;      // s
+  double depth;     // m
+  double velocity;  // m/s
+};
+
+struct Inflow {
+  double depth = 0.06;     // m, h_s
+  double velocity = 0.37;  // m/s, u_s
+  double volume = 15.0;    // litres through the channel width; the gate closes when it has entered
+  std::vector<HydrographPoint> hydrograph;  // optional; if non-empty it replaces depth/velocity
+};
+
+enum class BoundaryKind { inflow, wall, outflow };
+
+struct Boundaries {
+  BoundaryKind upstream = BoundaryKind::inflow;
+  BoundaryKind downstream = BoundaryKind::wall;
+};
+
+struct Numerics {
+  int cells = 2000;                  // cells on [0, length]
+  std::string limiter = "minmod";    // minmod | woodward | superbee | vanleer
+  double cfl = 0.45;                 // Courant number, <= 0.5
+  double dry_depth = 1e-6;           // m, below this a cell is dry: u := 0
+};
+
+struct Output {
+  double t_end = 10.0;                // s
+  std::vector<double> times;          // s, snapshot times (t_end is always the last snapshot)
+  double series_interval = 0.005;     // s, spacing of rows in the series group; 0 = every step
+  double front_depth = 1e-4;          // m, depth above which a cell counts as reached by the flow
+};
+
+struct Scenario {
+  Channel channel;
+  Material material;
+  PhysicsOptions physics;
+  InitialState initial;
+  Inflow inflow;
+  Boundaries boundary;
+  Numerics numerics;
+  Output output;
+};
+
+/// The paper's panel times: panel 2 at 1.00 s, one panel every 0.2655 s (Figs. 3, 9).
+inline std::vector<double> paper_panel_times(double t_end) {
+  std::vector<double> times;
+  for (int panel = 1;; ++panel) {
+    const double t = 1.00 + (panel - 2) * 0.2655;
+    if (t > t_end + 1e-12) break;
+    times.push_back(t);
+  }
+  return times;
+}
+
+}  // namespace chute

@@ -1,0 +1,234 @@
+// HDF5 output: round trip, atomic writes, and clear errors for files we did not write.
+#include "chute/io/hdf5.hpp"
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+namespace fs = std::filesystem;
+using chute::OutputError;
+using chute::Result;
+
+namespace {
+
+Result small_result() {
+  Result r;
+  r.x = Eigen::ArrayXd::LinSpaced(4, 0.125, 1.875);
+  r.time = {0.0, 0.5, 1.0};
+  r.h.resize(3, 4);
+  r.u.resize(3, 4);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 4; ++j) {
+      r.h(i, j) = 10 * i + j + 0.5;
+      r.u(i, j) = -(10 * i + j) / 3.0;
+    }
+  auto& s = r.series;
+  s.time = {0, 0.2, 0.4, 0.6, 0.8};  // five samples, three snapshots: distinct dimensions
+  for (int k = 0; k < 5; ++k) {
+    s.volume.push_back(1e-3 * k);
+    s.released.push_back(2e-3 * k);
+    s.outflow.push_back(3e-3 * k);
+    s.u_max.push_back(0.1 * k);
+    s.x_u_max.push_back(0.2 * k);
+    s.h_wall.push_back(0.01 * k);
+    s.front.push_back(0.3 * k);
+  }
+  r.steps = 1234;
+  r.complete = false;
+  r.scenario_toml = "[channel]\nlength = 2.0\n# Überlauf, φ = 33°\n";
+  r.message = "stopped: CFL number 1.7 > 1";
+  return r;
+}
+
+void expect_same(const Result& a, const Result& b) {
+  ASSERT_EQ(a.x.size(), b.x.size());
+  EXPECT_TRUE((a.x == b.x).all());
+  EXPECT_EQ(a.time, b.time);
+  ASSERT_EQ(a.h.rows(), b.h.rows());
+  ASSERT_EQ(a.h.cols(), b.h.cols());
+  ASSERT_EQ(a.u.rows(), b.u.rows());
+  ASSERT_EQ(a.u.cols(), b.u.cols());
+  EXPECT_TRUE((a.h == b.h).all());
+  EXPECT_TRUE((a.u == b.u).all());
+  EXPECT_EQ(a.series.time, b.series.time);
+  EXPECT_EQ(a.series.volume, b.series.volume);
+  EXPECT_EQ(a.series.released, b.series.released);
+  EXPECT_EQ(a.series.outflow, b.series.outflow);
+  EXPECT_EQ(a.series.u_max, b.series.u_max);
+  EXPECT_EQ(a.series.x_u_max, b.series.x_u_max);
+  EXPECT_EQ(a.series.h_wall, b.series.h_wall);
+  EXPECT_EQ(a.series.front, b.series.front);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.complete, b.complete);
+  EXPECT_EQ(a.scenario_toml, b.scenario_toml);
+  EXPECT_EQ(a.message, b.message);
+}
+
+// The OutputError message of f(), or "" if it did not throw one.
+template <class F>
+std::string error_of(F f) {
+  try {
+    f();
+  } catch (const OutputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+class Hdf5 : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::string tmpl = (fs::temp_directory_path() / "chute_h5_XXXXXX").string();
+    ASSERT_NE(::mkdtemp(tmpl.data()), nullptr);
+    dir = tmpl;
+  }
+  void TearDown() override {
+    fs::permissions(dir, fs::perms::owner_all, fs::perm_options::add);
+    fs::remove_all(dir);
+  }
+  std::string file(const std::string& name) const { return (dir / name).string(); }
+  std::size_t entries() const { return std::size_t(std::distance(fs::directory_iterator(dir), {})); }
+  fs::path dir;
+};
+
+TEST_F(Hdf5, RoundTrip) {
+  const Result r = small_result();
+  chute::write_result(file("out.h5"), r, "1.2.3");
+  expect_same(chute::read_result(file("out.h5")), r);
+  EXPECT_EQ(entries(), 1u);  // no temporary left behind
+
+  // attribute types as documented
+  const hid_t f = H5Fopen(file("out.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  EXPECT_EQ(chute::h5detail::get_string(f, "chute_version"), "1.2.3");
+  EXPECT_EQ(chute::h5detail::get_int(f, "cells"), 4);
+  for (const char* name : {"steps", "cells", "complete"}) {
+    const hid_t a = H5Aopen(f, name, H5P_DEFAULT), t = H5Aget_type(a);
+    EXPECT_EQ(H5Tget_class(t), H5T_INTEGER) << name;
+    EXPECT_EQ(H5Tget_size(t), std::string(name) == "complete" ? 1u : 8u) << name;
+    H5Tclose(t);
+    H5Aclose(a);
+  }
+  H5Fclose(f);
+}
+
+TEST_F(Hdf5, EmptySeriesAndNoSnapshots) {
+  Result r;
+  r.x = Eigen::ArrayXd::LinSpaced(3, 0.5, 2.5);
+  r.h.resize(0, 3);
+  r.u.resize(0, 3);
+  r.complete = true;
+  chute::write_result(file("empty.h5"), r, "0.1");
+  const Result back = chute::read_result(file("empty.h5"));
+  expect_same(back, r);
+  EXPECT_EQ(back.series.size(), 0u);
+  EXPECT_EQ(back.h.rows(), 0);
+  EXPECT_EQ(back.h.cols(), 3);
+}
+
+TEST_F(Hdf5, InconsistentResultIsRefused) {
+  Result r = small_result();
+  r.series.front.pop_back();
+  EXPECT_NE(error_of([&] { chute::write_result(file("bad.h5"), r, "1"); }).find("front"), std::string::npos);
+  r = small_result();
+  r.h.resize(2, 4);
+  EXPECT_THROW(chute::write_result(file("bad.h5"), r, "1"), OutputError);
+  EXPECT_EQ(entries(), 0u);
+}
+
+TEST_F(Hdf5, WriteIntoMissingFolderThrowsAndLeavesNothing) {
+  const std::string path = file("missing/out.h5");
+  const std::string msg = error_of([&] { chute::write_result(path, small_result(), "1"); });
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+  EXPECT_NE(msg.find("does not exist"), std::string::npos) << msg;
+  EXPECT_FALSE(fs::exists(dir / "missing"));
+  EXPECT_EQ(entries(), 0u);
+}
+
+TEST_F(Hdf5, FailedRenameRemovesTemporary) {
+  // the target is a non-empty folder: the file is written, the rename fails
+  fs::create_directories(dir / "out.h5" / "keep");
+  const std::string msg = error_of([&] { chute::write_result(file("out.h5"), small_result(), "1"); });
+  EXPECT_NE(msg.find(file("out.h5")), std::string::npos) << msg;
+  EXPECT_TRUE(fs::is_directory(dir / "out.h5" / "keep"));
+  EXPECT_EQ(entries(), 1u);
+}
+
+TEST_F(Hdf5, OverwriteReplacesCompletely) {
+  const std::string path = file("out.h5");
+  std::ofstream(path) << "old text, not HDF5\n";
+  Result big = small_result();
+  big.x = Eigen::ArrayXd::LinSpaced(2000, 0, 2);
+  big.h = Eigen::ArrayXXd::Constant(3, 2000, 7.0);
+  big.u = Eigen::ArrayXXd::Constant(3, 2000, -1.0);
+  chute::write_result(path, big, "1");
+  const auto big_size = fs::file_size(path);
+  Result small = small_result();
+  small.complete = true;
+  small.message.clear();
+  chute::write_result(path, small, "2");
+  expect_same(chute::read_result(path), small);
+  EXPECT_LT(fs::file_size(path), big_size);
+  EXPECT_EQ(entries(), 1u);
+}
+
+TEST_F(Hdf5, ReadingForeignFilesThrowsWithThePath) {
+  const std::string text = file("notes.txt"), missing = file("nothing.h5");
+  std::ofstream(text) << "this is not HDF5\n";
+  for (const std::string& path : {text, missing}) {
+    const std::string msg = error_of([&] { chute::read_result(path); });
+    EXPECT_NE(msg.find(path), std::string::npos) << msg;
+  }
+  EXPECT_NE(error_of([&] { chute::read_result(file("")); }).find("folder"), std::string::npos);
+
+  // valid files with one piece removed
+  const std::vector<std::pair<std::string, std::string>> removals = {
+      {"h", ""}, {"x", ""}, {"series/front", ""}, {"series", ""}, {"", "steps"}, {"", "scenario"}};
+  for (const auto& [link, attr] : removals) {
+    const std::string path = file("foreign.h5");
+    chute::write_result(path, small_result(), "1");
+    const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    ASSERT_GE(link.empty() ? H5Adelete(f, attr.c_str()) : H5Ldelete(f, link.c_str(), H5P_DEFAULT), 0);
+    H5Fclose(f);
+    const std::string msg = error_of([&] { chute::read_result(path); });
+    EXPECT_NE(msg.find(path), std::string::npos) << msg;
+    EXPECT_NE(msg.find("'" + (link.empty() ? attr : link) + "'"), std::string::npos) << msg;
+  }
+}
+
+TEST_F(Hdf5, TruncatedFilesThrow) {
+  const std::string good = file("good.h5"), cut = file("cut.h5");
+  chute::write_result(good, small_result(), "1");
+  const auto size = fs::file_size(good);
+  for (std::uintmax_t n = 0; n < size; n += 61) {
+    fs::copy_file(good, cut, fs::copy_options::overwrite_existing);
+    fs::resize_file(cut, n);
+    const std::string msg = error_of([&] { chute::read_result(cut); });
+    EXPECT_NE(msg.find(cut), std::string::npos) << "truncated to " << n << ": " << msg;
+  }
+}
+
+TEST_F(Hdf5, CheckWritable) {
+  EXPECT_NO_THROW(chute::check_writable(file("out.h5")));
+  const std::string missing = file("missing/out.h5");
+  const std::string msg = error_of([&] { chute::check_writable(missing); });
+  EXPECT_NE(msg.find(missing), std::string::npos) << msg;
+  EXPECT_NE(msg.find("does not exist"), std::string::npos) << msg;
+  EXPECT_THROW(chute::check_writable(dir.string()), OutputError);  // a folder, not a file
+}
+
+TEST_F(Hdf5, CheckWritableReadOnlyFolder) {
+  if (::geteuid() == 0) GTEST_SKIP() << "root can write into read-only folders";
+  fs::create_directory(dir / "ro");
+  fs::permissions(dir / "ro", fs::perms::owner_read | fs::perms::owner_exec);
+  const std::string path = (dir / "ro" / "out.h5").string();
+  EXPECT_NE(error_of([&] { chute::check_writable(path); }).find("not writable"), std::string::npos);
+  fs::permissions(dir / "ro", fs::perms::owner_all);
+}
+
+}  // namespace

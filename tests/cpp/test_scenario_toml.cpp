@@ -1,0 +1,367 @@
+// Scenario files: round trip, the shipped benchmark, overrides and the user-facing error messages.
+#include "chute/io/scenario_toml.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+using namespace chute;
+
+namespace {
+
+/// Field-by-field equality (doubles exactly: the TOML text must round-trip bit for bit).
+void expect_same(const Scenario& a, const Scenario& b) {
+  EXPECT_EQ(a.channel.length, b.channel.length);
+  EXPECT_EQ(a.channel.slope, b.channel.slope);
+  EXPECT_EQ(a.channel.width, b.channel.width);
+  EXPECT_EQ(a.material.internal_friction, b.material.internal_friction);
+  EXPECT_EQ(a.material.bed_friction, b.material.bed_friction);
+  EXPECT_EQ(a.material.density, b.material.density);
+  EXPECT_EQ(a.physics.earth_pressure, b.physics.earth_pressure);
+  EXPECT_EQ(a.physics.fixed_k, b.physics.fixed_k);
+  EXPECT_EQ(a.physics.friction, b.physics.friction);
+  EXPECT_EQ(a.physics.net_driving, b.physics.net_driving);
+  EXPECT_EQ(a.physics.gravity, b.physics.gravity);
+  EXPECT_EQ(a.initial.kind, b.initial.kind);
+  EXPECT_EQ(a.initial.position, b.initial.position);
+  EXPECT_EQ(a.initial.depth_left, b.initial.depth_left);
+  EXPECT_EQ(a.initial.depth_right, b.initial.depth_right);
+  EXPECT_EQ(a.initial.from, b.initial.from);
+  EXPECT_EQ(a.initial.to, b.initial.to);
+  EXPECT_EQ(a.initial.depth, b.initial.depth);
+  EXPECT_EQ(a.initial.velocity, b.initial.velocity);
+  EXPECT_EQ(a.inflow.depth, b.inflow.depth);
+  EXPECT_EQ(a.inflow.velocity, b.inflow.velocity);
+  EXPECT_EQ(a.inflow.volume, b.inflow.volume);
+  ASSERT_EQ(a.inflow.hydrograph.size(), b.inflow.hydrograph.size());
+  for (std::size_t i = 0; i < a.inflow.hydrograph.size(); ++i) {
+    EXPECT_EQ(a.inflow.hydrograph[i].time, b.inflow.hydrograph[i].time);
+    EXPECT_EQ(a.inflow.hydrograph[i].depth, b.inflow.hydrograph[i].depth);
+    EXPECT_EQ(a.inflow.hydrograph[i].velocity, b.inflow.hydrograph[i].velocity);
+  }
+  EXPECT_EQ(a.boundary.upstream, b.boundary.upstream);
+  EXPECT_EQ(a.boundary.downstream, b.boundary.downstream);
+  EXPECT_EQ(a.numerics.cells, b.numerics.cells);
+  EXPECT_EQ(a.numerics.limiter, b.numerics.limiter);
+  EXPECT_EQ(a.numerics.cfl, b.numerics.cfl);
+  EXPECT_EQ(a.numerics.dry_depth, b.numerics.dry_depth);
+  EXPECT_EQ(a.output.t_end, b.output.t_end);
+  EXPECT_EQ(a.output.times, b.output.times);
+  EXPECT_EQ(a.output.series_interval, b.output.series_interval);
+}
+
+/// The defaults as a run sees them: the struct defaults with the paper's panel times.
+Scenario defaults() {
+  Scenario s;
+  s.output.times = paper_panel_times(s.output.t_end);
+  return s;
+}
+
+/// The message of the ScenarioError that parsing `text` (as "s.toml") throws; checks it is one line.
+std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    parse_scenario(text, "s.toml", overrides);
+  } catch (const ScenarioError& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    return message;
+  }
+  ADD_FAILURE() << "no ScenarioError for:\n" << text;
+  return "";
+}
+
+std::string shipped(const char* name) { return std::string(CHUTE_SOURCE_DIR) + "/scenarios/" + name; }
+
+}  // namespace
+
+// --- round trip and the shipped file ---
+
+TEST(ScenarioToml, EmptyFileIsTheDefaults) { expect_same(parse_scenario(""), defaults()); }
+
+TEST(ScenarioToml, RoundTripDefaults) {
+  const Scenario s = defaults();
+  expect_same(parse_scenario(to_toml(s)), s);
+  EXPECT_NO_THROW(validate(Scenario{}));  // the struct defaults are valid (times empty: only t_end)
+}
+
+TEST(ScenarioToml, RoundTripChanged) {
+  Scenario s;
+  s.channel = {3.7, -12.5, 0.1 + 0.2};
+  s.material = {35.0, 30.0, 1234.5};
+  s.physics.earth_pressure = EarthPressure::fixed;
+  s.physics.fixed_k = 1.0 / 3.0;
+  s.physics.friction = Friction::none;
+  s.physics.net_driving = false;
+  s.physics.gravity = 1.62;
+  s.initial.kind = InitialKind::block;
+  s.initial.from = 0.25;
+  s.initial.to = 0.75;
+  s.initial.depth = 0.05;
+  s.initial.velocity = -0.5;
+  s.inflow = {0.07, 0.0, 0.0, {{0.0, 0.06, 0.37}, {3.0, 0.0, 0.0}}};
+  s.boundary = {BoundaryKind::wall, BoundaryKind::outflow};
+  s.numerics = {123, "superbee", 0.5, 1e-9};
+  s.output = {2.5, {0.0, 1.0 / 7.0, 2.5}, 0.0};
+  validate(s);
+  expect_same(parse_scenario(to_toml(s)), s);
+  // and a second pass writes the same text
+  EXPECT_EQ(to_toml(parse_scenario(to_toml(s))), to_toml(s));
+}
+
+TEST(ScenarioToml, ToTomlWritesEveryKeyInSections) {
+  const std::string text = to_toml(defaults());
+  EXPECT_EQ(text.rfind("[channel]\nlength = 2.0\n", 0), 0u) << text;
+  EXPECT_NE(text.find("\n[numerics]\ncells = 2000\nlimiter = \"minmod\"\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("hydrograph = []\n"), std::string::npos);
+  EXPECT_NE(text.find("earth_pressure = \"savage-hutter\"\n"), std::string::npos);
+  const toml::table table = toml::parse(text);
+  for (const auto& key : scenario_keys()) EXPECT_TRUE(table.at_path(key)) << key;
+}
+
+TEST(ScenarioToml, Keys) {
+  const auto keys = scenario_keys();
+  EXPECT_EQ(keys.size(), 32u);
+  EXPECT_EQ(keys.front(), "channel.length");
+  EXPECT_EQ(keys.back(), "output.front_depth");
+  for (const char* key : {"physics.earth_pressure", "inflow.hydrograph", "numerics.limiter", "output.times"})
+    EXPECT_NE(std::find(keys.begin(), keys.end(), key), keys.end()) << key;
+}
+
+TEST(ScenarioToml, ShippedScenarioIsTheBenchmark) {
+  const Scenario s = load_scenario(shipped("pudasaini2008.toml"));
+  // the paper's 22 panel times, written to 4 decimals
+  const auto panels = paper_panel_times(10.0);
+  ASSERT_EQ(s.output.times.size(), 22u);
+  for (std::size_t i = 0; i < 22; ++i) EXPECT_NEAR(s.output.times[i], panels[i], 1e-12) << i;
+  Scenario expected = defaults();
+  expected.output.times = s.output.times;
+  expect_same(s, expected);
+  // every key is written out
+  const toml::table table = toml::parse_file(shipped("pudasaini2008.toml"));
+  for (const auto& key : scenario_keys()) EXPECT_TRUE(table.at_path(key)) << key;
+}
+
+TEST(ScenarioToml, LoadErrorsNameThePath) {
+  try {
+    load_scenario("/nonexistent/missing.toml");
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/missing.toml: cannot read"), std::string::npos) << e.what();
+  }
+  try {
+    load_scenario(std::string(CHUTE_SOURCE_DIR) + "/scenarios");
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("directory"), std::string::npos) << e.what();
+  }
+}
+
+// --- values and types ---
+
+TEST(ScenarioToml, IntegersAreAcceptedForFloats) {
+  EXPECT_EQ(parse_scenario("[channel]\nlength = 2\nslope = -5").channel.slope, -5.0);
+}
+
+TEST(ScenarioToml, EarthPressureStringOrNumber) {
+  const Scenario h = parse_scenario("[physics]\nearth_pressure = \"hydrostatic\"");
+  EXPECT_EQ(h.physics.earth_pressure, EarthPressure::hydrostatic);
+  const Scenario k = parse_scenario("[physics]\nearth_pressure = 2");
+  EXPECT_EQ(k.physics.earth_pressure, EarthPressure::fixed);
+  EXPECT_EQ(k.physics.fixed_k, 2.0);
+  EXPECT_NE(to_toml(k).find("earth_pressure = 2.0\n"), std::string::npos);
+}
+
+TEST(ScenarioToml, TimesDefaultToPanelTimesOfTheFinalTEnd) {
+  EXPECT_EQ(parse_scenario("[output]\nt_end = 3").output.times, paper_panel_times(3.0));
+  EXPECT_EQ(parse_scenario("", "s.toml", {"output.t_end=2"}).output.times, paper_panel_times(2.0));
+}
+
+// --- overrides ---
+
+TEST(ScenarioToml, Overrides) {
+  const Scenario s = parse_scenario("[numerics]\ncfl = 0.3\n", "s.toml",
+                                    {"numerics.cfl=0.25", "physics.net_driving = false", "numerics.limiter=superbee",
+                                     "physics.earth_pressure=\"hydrostatic\"", "output.times=[1.0, 1.53]",
+                                     "inflow.hydrograph=[[0,0.06,0.37],[3,0.05,0.3]]", "numerics.cells=500"});
+  EXPECT_EQ(s.numerics.cfl, 0.25);
+  EXPECT_FALSE(s.physics.net_driving);
+  EXPECT_EQ(s.numerics.limiter, "superbee");
+  EXPECT_EQ(s.physics.earth_pressure, EarthPressure::hydrostatic);
+  EXPECT_EQ(s.output.times, (std::vector<double>{1.0, 1.53}));
+  ASSERT_EQ(s.inflow.hydrograph.size(), 2u);
+  EXPECT_EQ(s.inflow.hydrograph[1].time, 3.0);
+  EXPECT_EQ(s.inflow.hydrograph[1].depth, 0.05);
+  EXPECT_EQ(s.inflow.hydrograph[1].velocity, 0.3);
+  EXPECT_EQ(s.numerics.cells, 500);
+  EXPECT_NE(to_toml(s).find("limiter = \"superbee\""), std::string::npos);  // overrides show in to_toml
+}
+
+TEST(ScenarioToml, OverrideErrors) {
+  EXPECT_EQ(error_of("", {"numerics.limitr=minmod"}),
+            "--set numerics.limitr: unknown key 'numerics.limitr' (did you mean 'numerics.limiter'?)");
+  EXPECT_EQ(error_of("", {"numerics.cfl"}), "--set numerics.cfl: expected key=value, e.g. --set numerics.cfl=0.4");
+  EXPECT_EQ(error_of("", {"numerics.cfl=0.7"}),
+            "--set numerics.cfl: numerics.cfl = 0.7 is out of range: allowed 0 < cfl <= 0.5");
+  EXPECT_EQ(error_of("", {"numerics.cells=many"}),
+            "--set numerics.cells: numerics.cells must be an integer, got string \"many\"");
+  // the file's own values are still named by the file
+  EXPECT_EQ(error_of("[numerics]\ncfl = 0.7", {"numerics.cells=100"}),
+            "s.toml: numerics.cfl = 0.7 is out of range: allowed 0 < cfl <= 0.5");
+}
+
+// --- error messages ---
+
+TEST(ScenarioToml, RangeErrors) {
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"[channel]\nlength = 0", "s.toml: channel.length = 0 is out of range: allowed 0 < length <= 100000"},
+      {"[channel]\nlength = 2e5", "s.toml: channel.length = 200000 is out of range: allowed 0 < length <= 100000"},
+      {"[channel]\nslope = 90", "s.toml: channel.slope = 90 is out of range: allowed -90 < slope < 90"},
+      {"[channel]\nwidth = -0.1", "s.toml: channel.width = -0.1 is out of range: allowed width > 0"},
+      {"[material]\ninternal_friction = 0",
+       "s.toml: material.internal_friction = 0 is out of range: allowed 0 < internal_friction < 90"},
+      {"[material]\nbed_friction = -1", "s.toml: material.bed_friction = -1 is out of range: allowed 0 <= bed_friction < 90"},
+      {"[material]\ndensity = 0", "s.toml: material.density = 0 is out of range: allowed density > 0"},
+      {"[physics]\ngravity = 0", "s.toml: physics.gravity = 0 is out of range: allowed gravity > 0"},
+      {"[physics]\nearth_pressure = 0",
+       "s.toml: physics.earth_pressure = 0 is out of range: allowed savage-hutter, hydrostatic or a number K > 0"},
+      {"[initial]\ndepth_left = -0.01", "s.toml: initial.depth_left = -0.01 is out of range: allowed depth_left >= 0"},
+      {"[inflow]\ndepth = 0", "s.toml: inflow.depth = 0 is out of range: allowed depth > 0"},
+      {"[inflow]\nvelocity = -1", "s.toml: inflow.velocity = -1 is out of range: allowed velocity >= 0"},
+      {"[inflow]\nvolume = 0",
+       "s.toml: inflow.volume = 0 is out of range with boundary.upstream = \"inflow\": allowed volume > 0 (litres)"},
+      {"[numerics]\ncells = 5", "s.toml: numerics.cells = 5 is out of range: allowed 10 <= cells <= 200000000"},
+      {"[numerics]\ncfl = 0.7", "s.toml: numerics.cfl = 0.7 is out of range: allowed 0 < cfl <= 0.5"},
+      {"[numerics]\ndry_depth = 1", "s.toml: numerics.dry_depth = 1 is out of range: allowed 0 < dry_depth < 1"},
+      {"[output]\nt_end = 0", "s.toml: output.t_end = 0 is out of range: allowed t_end > 0"},
+      {"[output]\nseries_interval = -0.1",
+       "s.toml: output.series_interval = -0.1 is out of range: allowed series_interval >= 0"},
+  };
+  for (const auto& [text, message] : cases) EXPECT_EQ(error_of(text), message) << text;
+  EXPECT_NO_THROW(parse_scenario("[inflow]\nvolume = 0\n[boundary]\nupstream = \"wall\""));
+}
+
+TEST(ScenarioToml, TooManyCellsSaysTheMemory) {
+  const std::string message = error_of("[numerics]\ncells = 300000000");
+  EXPECT_NE(message.find("numerics.cells = 300000000 is out of range (about 233 GB of memory"), std::string::npos)
+      << message;
+  EXPECT_NE(message.find("allowed 10 <= cells <= 200000000"), std::string::npos) << message;
+  EXPECT_NE(error_of("[numerics]\ncells = 5000000000").find("allowed 10 <= cells <= 200000000"), std::string::npos);
+}
+
+TEST(ScenarioToml, UnknownKeysSuggestTheClosest) {
+  EXPECT_EQ(error_of("[numerics]\nlimitr = \"minmod\""),
+            "s.toml: unknown key 'numerics.limitr' (did you mean 'numerics.limiter'?)");
+  EXPECT_EQ(error_of("[numeric]\ncells = 100"), "s.toml: unknown key 'numeric.cells' (did you mean 'numerics.cells'?)");
+  EXPECT_EQ(error_of("[numeric]"), "s.toml: unknown table 'numeric' (did you mean 'numerics'?)");
+  EXPECT_EQ(error_of("[numerics]\nt_end = 3"), "s.toml: unknown key 'numerics.t_end' (did you mean 'output.t_end'?)");
+  EXPECT_EQ(error_of("cells = 100"), "s.toml: unknown key 'cells' (did you mean 'numerics.cells'?)");
+  EXPECT_EQ(error_of("[numerics]\nwhatever = 1"), "s.toml: unknown key 'numerics.whatever'");
+  EXPECT_EQ(error_of("[zzz]\nwhatever = 1"), "s.toml: unknown table 'zzz'");
+  EXPECT_EQ(error_of("numerics = 3"), "s.toml: numerics must be a table, got integer 3");
+}
+
+TEST(ScenarioToml, WrongTypes) {
+  EXPECT_EQ(error_of("[numerics]\ncells = \"many\""), "s.toml: numerics.cells must be an integer, got string \"many\"");
+  EXPECT_EQ(error_of("[numerics]\ncells = 2000.0"), "s.toml: numerics.cells must be an integer, got floating-point 2000.0");
+  EXPECT_EQ(error_of("[channel]\nlength = \"2\""), "s.toml: channel.length must be a number, got string \"2\"");
+  EXPECT_EQ(error_of("[physics]\nnet_driving = 1"), "s.toml: physics.net_driving must be true or false, got integer 1");
+  EXPECT_EQ(error_of("[physics]\nfriction = 1"), "s.toml: physics.friction must be a string, got integer 1");
+  EXPECT_EQ(error_of("[physics]\nearth_pressure = true"),
+            "s.toml: physics.earth_pressure must be \"savage-hutter\", \"hydrostatic\" or a number K > 0, got boolean true");
+  EXPECT_EQ(error_of("[output]\ntimes = 1.0"), "s.toml: output.times must be an array of numbers, got floating-point 1.0");
+  EXPECT_EQ(error_of("[output]\ntimes = [1, \"2\"]"), "s.toml: output.times[1] must be a number, got string \"2\"");
+  EXPECT_EQ(error_of("[inflow]\nhydrograph = [[0, 0.06, 0.37], [1, 0.05]]"),
+            "s.toml: inflow.hydrograph[1] must be an array of 3 numbers [time, depth, velocity], got array [1, 0.05]");
+}
+
+TEST(ScenarioToml, NamedChoices) {
+  EXPECT_EQ(error_of("[numerics]\nlimiter = \"minmood\""),
+            "s.toml: numerics.limiter = \"minmood\" is not a limiter: allowed minmod, woodward, superbee, vanleer "
+            "(did you mean 'minmod'?)");
+  EXPECT_EQ(error_of("[physics]\nfriction = \"colomb\""),
+            "s.toml: physics.friction = \"colomb\" is not a friction law: allowed coulomb, none (did you mean 'coulomb'?)");
+  EXPECT_EQ(error_of("[physics]\nearth_pressure = \"savage\""),
+            "s.toml: physics.earth_pressure = \"savage\" is not an earth pressure model: allowed savage-hutter, "
+            "hydrostatic or a number K > 0");
+  EXPECT_EQ(error_of("[boundary]\ndownstream = \"inflow\"").rfind(
+                "s.toml: boundary.downstream = \"inflow\" is not a downstream boundary: allowed wall, outflow", 0),
+            0u);
+  Scenario s;
+  s.boundary.downstream = BoundaryKind::inflow;
+  EXPECT_THROW(validate(s), ScenarioError);
+}
+
+TEST(ScenarioToml, NonFiniteNumbers) {
+  EXPECT_EQ(error_of("[channel]\nslope = nan"), "s.toml: channel.slope = nan is not a finite number: allowed -90 < slope < 90");
+  EXPECT_EQ(error_of("[initial]\nvelocity = -inf"),
+            "s.toml: initial.velocity = -inf is not a finite number: allowed any finite velocity");
+  EXPECT_NE(error_of("[output]\ntimes = [1, nan]").find("output.times[1] = nan is not a finite number"), std::string::npos);
+  EXPECT_NE(error_of("[inflow]\nhydrograph = [[0, inf, 0]]").find("inflow.hydrograph[0] = [0.0, inf, 0.0] has a value"),
+            std::string::npos);
+  EXPECT_NE(error_of("[physics]\nearth_pressure = nan").find("physics.earth_pressure = nan is out of range"),
+            std::string::npos);
+}
+
+TEST(ScenarioToml, MalformedToml) {
+  const std::string message = error_of("[numerics]\ncells = 100\ncfl = = 0.4\n");
+  EXPECT_EQ(message.rfind("s.toml:3:7: TOML syntax error: ", 0), 0u) << message;
+}
+
+TEST(ScenarioToml, BedFrictionAboveInternalOnlyForSavageHutter) {
+  const std::string sh = "[material]\nbed_friction = 40\n";
+  EXPECT_EQ(error_of(sh),
+            "s.toml: material.bed_friction = 40 exceeds material.internal_friction = 33: the Savage-Hutter earth "
+            "pressure coefficient is complex for delta > phi; allowed 0 <= bed_friction <= internal_friction");
+  EXPECT_NO_THROW(parse_scenario(sh + "[physics]\nearth_pressure = \"hydrostatic\""));
+  EXPECT_NO_THROW(parse_scenario(sh + "[physics]\nearth_pressure = 0.8"));
+}
+
+TEST(ScenarioToml, InitialStates) {
+  EXPECT_EQ(error_of("[initial]\nkind = \"block\"\nfrom = 1\nto = 0.5\ndepth = 0.1"),
+            "s.toml: initial.from = 1 and initial.to = 0.5 are not a block in the channel: allowed 0 <= from < to <= "
+            "channel.length = 2");
+  EXPECT_EQ(error_of("[initial]\nkind = \"block\"\nfrom = 0.5\nto = 3\ndepth = 0.1"),
+            "s.toml: initial.from = 0.5 and initial.to = 3 are not a block in the channel: allowed 0 <= from < to <= "
+            "channel.length = 2");
+  EXPECT_EQ(error_of("[initial]\nkind = \"block\"\nfrom = 0.5\nto = 1"),
+            "s.toml: initial.depth = 0 is out of range for a block: allowed depth > 0");
+  EXPECT_EQ(error_of("[initial]\nkind = \"dam-break\""),
+            "s.toml: initial.depth_left = 0 and initial.depth_right = 0: a dam break needs material on one side; "
+            "allowed depth_left > 0 or depth_right > 0");
+  EXPECT_EQ(error_of("[initial]\nkind = \"dam-break\"\nposition = 2.5\ndepth_left = 0.1"),
+            "s.toml: initial.position = 2.5 is outside the channel: allowed 0 <= position <= channel.length = 2");
+  // positions are only checked for the kind that uses them
+  EXPECT_NO_THROW(parse_scenario("[channel]\nlength = 0.5"));
+  const Scenario s = parse_scenario("[initial]\nkind = \"dam-break\"\nposition = 0.5\ndepth_right = 0.1\nvelocity = 1");
+  EXPECT_EQ(s.initial.kind, InitialKind::dam_break);
+  EXPECT_EQ(s.initial.depth_right, 0.1);
+}
+
+TEST(ScenarioToml, Hydrograph) {
+  const Scenario s = parse_scenario("[inflow]\nhydrograph = [[0, 0.06, 0.37], [2.5, 0, 0]]");
+  ASSERT_EQ(s.inflow.hydrograph.size(), 2u);
+  EXPECT_EQ(s.inflow.hydrograph[1].time, 2.5);
+  const std::string allowed =
+      ": allowed rows [time, depth, velocity] with times >= 0 strictly increasing, depth >= 0, velocity >= 0";
+  EXPECT_EQ(error_of("[inflow]\nhydrograph = [[1, 0.06, 0.37], [1, 0, 0]]"),
+            "s.toml: inflow.hydrograph[1] = [1.0, 0.0, 0.0] is not later than the row before" + allowed);
+  EXPECT_EQ(error_of("[inflow]\nhydrograph = [[-1, 0.06, 0.37]]"),
+            "s.toml: inflow.hydrograph[0] = [-1.0, 0.06, 0.37] starts before time 0" + allowed);
+  EXPECT_EQ(error_of("[inflow]\nhydrograph = [[0, -0.06, 0.37]]"),
+            "s.toml: inflow.hydrograph[0] = [0.0, -0.06, 0.37] has a negative depth" + allowed);
+  EXPECT_EQ(error_of("[inflow]\nhydrograph = [[0, 0.06, -0.37]]"),
+            "s.toml: inflow.hydrograph[0] = [0.0, 0.06, -0.37] has a negative velocity" + allowed);
+}
+
+TEST(ScenarioToml, OutputTimes) {
+  const std::string allowed = ": allowed strictly increasing times with 0 <= t <= output.t_end = 10";
+  EXPECT_EQ(error_of("[output]\ntimes = []"),
+            "s.toml: output.times must not be empty; omit it for the paper's panel times");
+  EXPECT_EQ(error_of("[output]\ntimes = [1, 0.5]"), "s.toml: output.times[1] = 0.5 is not later than the time before" + allowed);
+  EXPECT_EQ(error_of("[output]\ntimes = [1, 12]"), "s.toml: output.times[1] = 12 is out of range" + allowed);
+  EXPECT_EQ(error_of("[output]\ntimes = [-1]"), "s.toml: output.times[0] = -1 is out of range" + allowed);
+  EXPECT_EQ(parse_scenario("[output]\ntimes = [0, 10]").output.times, (std::vector<double>{0.0, 10.0}));
+}
