@@ -123,7 +123,7 @@ TEST(ScenarioToml, ToTomlWritesEveryKeyInSections) {
 
 TEST(ScenarioToml, Keys) {
   const auto keys = scenario_keys();
-  EXPECT_EQ(keys.size(), 32u);
+  EXPECT_EQ(keys.size(), 33u);
   EXPECT_EQ(keys.front(), "channel.length");
   EXPECT_EQ(keys.back(), "output.front_depth");
   for (const char* key : {"physics.earth_pressure", "inflow.hydrograph", "numerics.limiter", "output.times"})

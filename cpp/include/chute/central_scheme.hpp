@@ -27,7 +27,7 @@ class CentralScheme {
  public:
   CentralScheme(const SavageHutter& physics, int cells) : sh_(physics), n_(cells) {
     const int p = cells + 2 * State::ghosts;
-    for (auto* a : {&dh_, &dm_, &hp_, &mp_, &up_, &flux_, &hs_, &ms_, &dhs_, &dms_, &phi_, &h_new_, &m_new_, &speed_, &beta_})
+    for (auto* a : {&dh_, &dm_, &hp_, &mp_, &up_, &flux_, &hs_, &ms_, &dhs_, &dms_, &phi_, &h_new_, &m_new_, &speed_, &beta_, &held_})
       a->setZero(p);
   }
 
@@ -36,8 +36,13 @@ class CentralScheme {
     fill_ghosts(w, upstream, true);
     fill_ghosts(w, downstream, false);
     const double lambda = dt / w.dx;
+    find_held(w, upstream, downstream);
     predictor(w, dt, lambda);
+    if (upstream.type == End::Type::wall) mirror_predicted(State::ghosts, -1);
+    if (downstream.type == End::Type::wall) mirror_predicted(State::ghosts + n_ - 1, +1);
     staggered_corrector(w, dt, lambda);
+    if (upstream.type == End::Type::wall) mirror_staggered(State::ghosts - 1, -1);
+    if (downstream.type == End::Type::wall) mirror_staggered(State::ghosts + n_ - 1, +1);
     return project(w, dt, lambda, upstream, downstream);
   }
 
@@ -51,6 +56,48 @@ class CentralScheme {
 
  private:
   // Padded indices: cell i; staggered cell k spans the centres of cells k and k+1 (x_{k+1/2}).
+
+  /// Static friction (Coulomb at rest): the control volume [x_k, x_k+1] between two cells at rest is
+  /// held when |g sin(zeta) - K_pass g cos(zeta) (h_k+1 - h_k)/dx| <= g cos(zeta) tan(delta). Through a
+  /// held interface no mass moves, and a cell whose two interfaces are held stays exactly at rest:
+  /// this keeps a deposit free of the scheme's numerical diffusion. A wall holds what it pushes into;
+  /// two dry neighbours exchange nothing.
+  void find_held(const State& w, const End& upstream, const End& downstream) {
+    const double* __restrict h = w.h.data();
+    const double* __restrict m = w.m.data();
+    double* __restrict held = held_.data();
+    const double gradient = sh_.k_passive * sh_.g_normal / w.dx, along = sh_.g_along, bound = sh_.friction;
+    const double h_dry = sh_.h_dry;
+    const int first = State::ghosts - 1, end = State::ghosts + n_;
+#pragma omp simd
+    for (int k = first; k < end; ++k) {
+      const bool rest = m[k] == 0.0 && m[k + 1] == 0.0;
+      const bool dry = h[k] <= h_dry && h[k + 1] <= h_dry;  // no material to move
+      held[k] = rest && (dry || std::abs(along - gradient * (h[k + 1] - h[k])) <= bound);
+    }
+    const auto wall = [&](const End& e, int k, double into) {
+      if (e.type == End::Type::gate) held[k] = 0.0;
+      if (e.type == End::Type::wall) held[k] = m[k] == 0.0 && m[k + 1] == 0.0 && into * along >= -bound;
+    };
+    wall(upstream, first, -1.0);
+    wall(downstream, end - 1, +1.0);
+  }
+
+  /// A wall is the mirror line of the flow: ghost values are the mirror images of the half-step
+  /// values (h even; m, u and the mass flux odd), gravity included.
+  void mirror_predicted(int edge, int outward) {
+    for (int k = 1; k <= State::ghosts - 1; ++k) {
+      const int ghost = edge + outward * k, image = edge - outward * (k - 1);
+      hp_[ghost] = hp_[image], mp_[ghost] = -mp_[image], up_[ghost] = -up_[image], flux_[ghost] = -flux_[image];
+    }
+  }
+
+  /// The staggered cell centred on a wall holds no momentum (odd about the wall); beyond it, images.
+  void mirror_staggered(int wall_cell, int outward) {
+    ms_[wall_cell] = 0.0;
+    const int ghost = wall_cell + outward, image = wall_cell - outward;
+    hs_[ghost] = hs_[image], ms_[ghost] = -ms_[image];
+  }
 
   /// Limited differences and the half-step values w_i^{n+1/2} = w_i - (lambda/2) A(w_i) dw_i + (dt/2) s,
   /// with the Jacobian A = [[0, 1], [beta h - u^2, 2u]] and friction applied as a projection.
@@ -66,13 +113,14 @@ class CentralScheme {
     double* __restrict flux = flux_.data();
     double* __restrict beta = beta_.data();
     const double beta_act = sh_.k_active * sh_.g_normal, beta_pass = sh_.k_passive * sh_.g_normal;
+    const double extends = 2.0 * sh_.active_strain * w.dx;  // du over the two cells i-1, i+1
     const double gravity = 0.5 * dt * sh_.g_along, friction = 0.5 * dt * sh_.friction, h_dry = sh_.h_dry;
     const int last = static_cast<int>(w.h.size()) - 1;
 #pragma omp simd
     for (int i = 1; i < last; ++i) {
       dh[i] = Limiter::slope(h[i] - h[i - 1], h[i + 1] - h[i]);
       dm[i] = Limiter::slope(m[i] - m[i - 1], m[i + 1] - m[i]);
-      beta[i] = u[i + 1] > u[i - 1] ? beta_act : beta_pass;  // SavageHutter::k from the central du
+      beta[i] = u[i + 1] - u[i - 1] > extends ? beta_act : beta_pass;  // SavageHutter::k, central du
     }
 #pragma omp simd
     for (int i = 1; i < last; ++i) {
@@ -94,7 +142,7 @@ class CentralScheme {
   /// plus gravity on the trapezoidal mean depth hbar.
   double staggered_trial_momentum(const State& w, int k, double dt, double lambda) const {
     const double hbar = 0.5 * (hp_[k] + hp_[k + 1]);
-    const double beta = sh_.k(w.u[k + 1] - w.u[k]) * sh_.g_normal;
+    const double beta = sh_.k(w.u[k + 1] - w.u[k], w.dx) * sh_.g_normal;
     return 0.5 * (w.m[k] + w.m[k + 1]) + 0.125 * (dm_[k] - dm_[k + 1]) -
            (flux_[k + 1] * up_[k + 1] - flux_[k] * up_[k]) - lambda * beta * hbar * (hp_[k + 1] - hp_[k]) +
            dt * sh_.g_along * hbar;
@@ -120,12 +168,13 @@ class CentralScheme {
     }
     if (negative) keep_staggered_depth_positive(w, first, last);
     const double beta_act = sh_.k_active * sh_.g_normal, beta_pass = sh_.k_passive * sh_.g_normal;
+    const double extends = sh_.active_strain * w.dx;  // du over the staggered cell
     const double gravity = dt * sh_.g_along, friction = dt * sh_.friction, h_dry = sh_.h_dry;
 #pragma omp simd
     for (int k = first; k < last; ++k) {
       // the same arithmetic as staggered_trial_momentum, inlined for vectorisation
       const double hbar = 0.5 * (hp[k] + hp[k + 1]);
-      const double beta = u[k + 1] > u[k] ? beta_act : beta_pass;
+      const double beta = u[k + 1] - u[k] > extends ? beta_act : beta_pass;  // SavageHutter::k
       const double trial = 0.5 * (m[k] + m[k + 1]) + 0.125 * (dm[k] - dm[k + 1]) -
                            (flux[k + 1] * up[k + 1] - flux[k] * up[k]) - lambda * beta * hbar * (hp[k + 1] - hp[k]) +
                            gravity * hbar;
@@ -164,7 +213,6 @@ class CentralScheme {
   EndTransfer project(State& w, double dt, double lambda, const End& upstream, const End& downstream) {
     const int g = State::ghosts, first = g, end = g + n_;
     const double* __restrict h = w.h.data();
-    const double* __restrict m = w.m.data();
     const double* __restrict dh = dh_.data();
     const double* __restrict flux = flux_.data();
     const double* __restrict hs = hs_.data();
@@ -174,6 +222,7 @@ class CentralScheme {
     double* __restrict phi = phi_.data();
     double* __restrict h_new = h_new_.data();
     double* __restrict m_new = m_new_.data();
+    const double* __restrict held = held_.data();
 #pragma omp simd
     for (int k = first - 1; k < end; ++k) {
       dhs[k] = Limiter::slope(hs[k] - hs[k - 1], hs[k + 1] - hs[k]);
@@ -181,16 +230,15 @@ class CentralScheme {
     }
 #pragma omp simd
     for (int i = first; i < end; ++i) m_new[i] = 0.5 * (ms[i - 1] + ms[i]) + 0.125 * (dms[i - 1] - dms[i]);
-    m_new[first - 1] = m[first - 1], m_new[end] = m[end];  // ghosts: only their zero-ness is read below
 #pragma omp simd
     for (int k = first - 1; k < end; ++k) {
       // mass through x_{k+1/2}: the part of staggered cell k right of it, less what was there, plus
       // what left through the centre x_{k+1}
       const double through = 0.5 * hs[k] + 0.125 * dhs[k] - (0.5 * h[k + 1] - 0.125 * dh[k + 1]) + flux[k + 1];
-      // two neighbours at rest before and after the step, held by friction: no mass moves
-      const bool at_rest = m[k] == 0.0 && m[k + 1] == 0.0 && m_new[k] == 0.0 && m_new[k + 1] == 0.0;
-      phi[k] = at_rest ? 0.0 : through;
+      phi[k] = held[k] != 0.0 ? 0.0 : through;
     }
+#pragma omp simd
+    for (int i = first; i < end; ++i) m_new[i] = held[i - 1] != 0.0 && held[i] != 0.0 ? 0.0 : m_new[i];
     impose_end(w, upstream, first - 1, dt, lambda);
     impose_end(w, downstream, end - 1, dt, lambda);
     int negative = 0;
@@ -232,7 +280,7 @@ class CentralScheme {
       case End::Type::wall: phi_[k] = 0.0; break;
       case End::Type::outflow: break;
       case End::Type::gate: {
-        const double beta = sh_.k(w.u[k + 1] - w.u[k]) * sh_.g_normal;
+        const double beta = sh_.k(w.u[k + 1] - w.u[k], w.dx) * sh_.g_normal;
         const double q = end.depth * end.velocity;
         const double gate_momentum = end.share * lambda * (q * end.velocity + 0.5 * beta * end.depth * end.depth);
         m_new_[k + 1] += gate_momentum - interface_momentum_flux(w, k, dt, lambda);
@@ -247,7 +295,7 @@ class CentralScheme {
   /// and pressure as seen from cell k), less half of its gravity and friction impulse.
   double interface_momentum_flux(const State& w, int k, double dt, double lambda) const {
     const double trial = staggered_trial_momentum(w, k, dt, lambda);
-    const double beta = sh_.k(w.u[k + 1] - w.u[k]) * sh_.g_normal;
+    const double beta = sh_.k(w.u[k + 1] - w.u[k], w.dx) * sh_.g_normal;
     const double gravity_and_friction = (ms_[k] - trial) + dt * sh_.g_along * 0.5 * (hp_[k] + hp_[k + 1]);
     return 0.5 * ms_[k] + 0.125 * dms_[k] - (0.5 * w.m[k + 1] - 0.125 * dm_[k + 1]) + flux_[k + 1] * up_[k + 1] +
            lambda * 0.5 * beta * hp_[k + 1] * hp_[k + 1] - 0.5 * gravity_and_friction;
@@ -285,6 +333,7 @@ class CentralScheme {
   Eigen::ArrayXd dhs_, dms_;        // their limited differences
   Eigen::ArrayXd phi_;              // mass through the interfaces x_{k+1/2}, per dx
   Eigen::ArrayXd h_new_, m_new_;
+  Eigen::ArrayXd held_;             // 1 where interface x_{k+1/2} is held at rest by friction, else 0
   Eigen::ArrayXd speed_;            // |u| + sqrt(beta h) per cell, for the CFL bound
 };
 

@@ -41,6 +41,7 @@ struct SavageHutter {
   double g_along = 0.0;     // m/s^2, g sin(zeta) (zero when net driving is switched off)
   double friction = 0.0;    // m/s^2, g cos(zeta) tan(delta): bound of the Coulomb bed friction
   double h_dry = 1e-6;      // m, below this depth a cell is dry and u := 0
+  double active_strain = 1.0;  // 1/s, du/dx above which the flow counts as extending (K active)
 
   static SavageHutter from(const Scenario& s) {
     SavageHutter p;
@@ -62,12 +63,14 @@ struct SavageHutter {
       if (s.physics.friction == Friction::coulomb) p.friction = g * std::cos(zeta) * std::tan(radians(s.material.bed_friction));
     }
     p.h_dry = s.numerics.dry_depth;
+    p.active_strain = s.physics.active_strain_rate;
     return p;
   }
 
-  /// K for a control volume from the sign of the velocity difference across it: active only where
-  /// the flow strictly extends, passive where it compresses or is uniform or at rest.
-  double k(double du) const { return du > 0.0 ? k_active : k_passive; }
+  /// K for a control volume of width dx across which the velocity changes by du: active where the
+  /// flow extends, du/dx > active_strain, passive where it compresses, is uniform or at rest. The
+  /// small threshold keeps velocity noise of a settling deposit from flipping K (docs/physics.md).
+  double k(double du, double dx) const { return du > active_strain * dx ? k_active : k_passive; }
 
   /// Desingularised velocity: m/h on wet cells, 0 on dry ones.
   double velocity(double h, double m) const { return h > h_dry ? m / h : 0.0; }

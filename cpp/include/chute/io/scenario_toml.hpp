@@ -415,6 +415,7 @@ inline const std::vector<KeySpec>& specs() {
       choice(CHUTE_KEY(physics, friction), "a friction law"),
       boolean(CHUTE_KEY(physics, net_driving)),
       real(CHUTE_KEY(physics, gravity), gt(0)),
+      real(CHUTE_KEY(physics, active_strain_rate), ge(0)),
       choice(CHUTE_KEY(initial, kind), "an initial state"),
       real(CHUTE_KEY(initial, position), any()),
       real(CHUTE_KEY(initial, depth_left), ge(0)),

@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Installs chute and runs every test: the C++ suite (GoogleTest through ctest) and pytest.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+cmake -S . -B build/tests -DCMAKE_BUILD_TYPE=Release -DCHUTE_BUILD_PYTHON=OFF >/dev/null
+cmake --build build/tests -j "$(nproc)"
+ctest --test-dir build/tests --output-on-failure
+PATH="$PWD/.venv/bin:$PATH" .venv/bin/python -m pytest
