@@ -25,9 +25,11 @@ struct EndTransfer {
 template <class Limiter>
 class CentralScheme {
  public:
-  CentralScheme(const SavageHutter& physics, int cells) : sh_(physics), n_(cells) {
+  CentralScheme(const SavageHutter& physics, int cells)
+      : sh_(physics), n_(cells), beta_active_(physics.k_active * physics.g_normal),
+        beta_passive_(physics.k_passive * physics.g_normal) {
     const int p = cells + 2 * State::ghosts;
-    for (auto* a : {&dh_, &dm_, &hp_, &mp_, &up_, &flux_, &hs_, &ms_, &dhs_, &dms_, &phi_, &h_new_, &m_new_, &speed_, &beta_, &held_})
+    for (auto* a : {&dh_, &dm_, &hp_, &up_, &flux_, &hs_, &ms_, &dhs_, &dms_, &phi_, &h_new_, &m_new_, &speed_, &held_})
       a->setZero(p);
   }
 
@@ -71,9 +73,10 @@ class CentralScheme {
     const int first = State::ghosts - 1, end = State::ghosts + n_;
 #pragma omp simd
     for (int k = first; k < end; ++k) {
-      const bool rest = m[k] == 0.0 && m[k + 1] == 0.0;
-      const bool dry = h[k] <= h_dry && h[k + 1] <= h_dry;  // no material to move
-      held[k] = rest && (dry || std::abs(along - gradient * (h[k + 1] - h[k])) <= bound);
+      // bitwise & and | (no short-circuit) keep the loop branch-free
+      const bool rest = (m[k] == 0.0) & (m[k + 1] == 0.0);
+      const bool dry = (h[k] <= h_dry) & (h[k + 1] <= h_dry);  // no material to move
+      held[k] = rest & (dry | (std::abs(along - gradient * (h[k + 1] - h[k])) <= bound)) ? 1.0 : 0.0;
     }
     const auto wall = [&](const End& e, int k, double into) {
       if (e.type == End::Type::gate) held[k] = 0.0;
@@ -84,11 +87,11 @@ class CentralScheme {
   }
 
   /// A wall is the mirror line of the flow: ghost values are the mirror images of the half-step
-  /// values (h even; m, u and the mass flux odd), gravity included.
+  /// values (h even; u and the mass flux odd), gravity included.
   void mirror_predicted(int edge, int outward) {
     for (int k = 1; k <= State::ghosts - 1; ++k) {
       const int ghost = edge + outward * k, image = edge - outward * (k - 1);
-      hp_[ghost] = hp_[image], mp_[ghost] = -mp_[image], up_[ghost] = -up_[image], flux_[ghost] = -flux_[image];
+      hp_[ghost] = hp_[image], up_[ghost] = -up_[image], flux_[ghost] = -flux_[image];
     }
   }
 
@@ -108,10 +111,8 @@ class CentralScheme {
     double* __restrict dh = dh_.data();
     double* __restrict dm = dm_.data();
     double* __restrict hp = hp_.data();
-    double* __restrict mp = mp_.data();
     double* __restrict up = up_.data();
     double* __restrict flux = flux_.data();
-    double* __restrict beta = beta_.data();
     const double beta_act = sh_.k_active * sh_.g_normal, beta_pass = sh_.k_passive * sh_.g_normal;
     const double extends = 2.0 * sh_.active_strain * w.dx;  // du over the two cells i-1, i+1
     const double gravity = 0.5 * dt * sh_.g_along, friction = 0.5 * dt * sh_.friction, h_dry = sh_.h_dry;
@@ -120,16 +121,12 @@ class CentralScheme {
     for (int i = 1; i < last; ++i) {
       dh[i] = Limiter::slope(h[i] - h[i - 1], h[i + 1] - h[i]);
       dm[i] = Limiter::slope(m[i] - m[i - 1], m[i + 1] - m[i]);
-      beta[i] = u[i + 1] - u[i - 1] > extends ? beta_act : beta_pass;  // SavageHutter::k, central du
-    }
-#pragma omp simd
-    for (int i = 1; i < last; ++i) {
+      const double beta = u[i + 1] - u[i - 1] > extends ? beta_act : beta_pass;  // SavageHutter::k, central du
       const double h_half = std::max(h[i] - 0.5 * lambda * dm[i], 0.0);
       const double m_trial =
-          m[i] - 0.5 * lambda * ((beta[i] * h[i] - u[i] * u[i]) * dh[i] + 2.0 * u[i] * dm[i]) + gravity * h[i];
+          m[i] - 0.5 * lambda * ((beta * h[i] - u[i] * u[i]) * dh[i] + 2.0 * u[i] * dm[i]) + gravity * h[i];
       const double m_half = h_half > h_dry ? SavageHutter::apply_friction(m_trial, friction * h[i]) : 0.0;
       hp[i] = h_half;
-      mp[i] = m_half;
       up[i] = m_half / std::max(h_half, h_dry);  // m_half = 0 on dry cells
       flux[i] = lambda * m_half;  // mass through the centre x_i over the step, per dx
     }
@@ -142,45 +139,41 @@ class CentralScheme {
   /// plus gravity on the trapezoidal mean depth hbar.
   double staggered_trial_momentum(const State& w, int k, double dt, double lambda) const {
     const double hbar = 0.5 * (hp_[k] + hp_[k + 1]);
-    const double beta = sh_.k(w.u[k + 1] - w.u[k], w.dx) * sh_.g_normal;
+    const double beta = w.u[k + 1] - w.u[k] > sh_.active_strain * w.dx ? beta_active_ : beta_passive_;  // SavageHutter::k
     return 0.5 * (w.m[k] + w.m[k + 1]) + 0.125 * (dm_[k] - dm_[k + 1]) -
            (flux_[k + 1] * up_[k + 1] - flux_[k] * up_[k]) - lambda * beta * hbar * (hp_[k + 1] - hp_[k]) +
            dt * sh_.g_along * hbar;
   }
 
+  /// Staggered depth and momentum at t + dt; if a depth would go negative, the centre fluxes are
+  /// limited and the cells recomputed.
   void staggered_corrector(const State& w, double dt, double lambda) {
     const int first = 1, last = n_ + 2 * State::ghosts - 2;  // staggered cells with both neighbours predicted
+    if (corrector_pass(w, dt, lambda, first, last)) {
+      keep_staggered_depth_positive(w, first, last);
+      corrector_pass(w, dt, lambda, first, last);
+    }
+  }
+
+  /// Returns whether some staggered depth came out negative.
+  bool corrector_pass(const State& w, double dt, double lambda, int first, int last) {
     const double* __restrict h = w.h.data();
-    const double* __restrict m = w.m.data();
-    const double* __restrict u = w.u.data();
     const double* __restrict dh = dh_.data();
-    const double* __restrict dm = dm_.data();
     const double* __restrict hp = hp_.data();
-    const double* __restrict up = up_.data();
     const double* __restrict flux = flux_.data();
     double* __restrict hs = hs_.data();
     double* __restrict ms = ms_.data();
+    const double friction = dt * sh_.friction, h_dry = sh_.h_dry;
     int negative = 0;
 #pragma omp simd reduction(| : negative)
     for (int k = first; k < last; ++k) {
       hs[k] = 0.5 * (h[k] + h[k + 1]) + 0.125 * (dh[k] - dh[k + 1]) - (flux[k + 1] - flux[k]);
       negative |= hs[k] < 0.0;
+      const double impulse = friction * 0.5 * (hp[k] + hp[k + 1]);
+      const double m_star = SavageHutter::apply_friction(staggered_trial_momentum(w, k, dt, lambda), impulse);
+      ms[k] = std::max(hs[k], 0.0) > h_dry ? m_star : 0.0;
     }
-    if (negative) keep_staggered_depth_positive(w, first, last);
-    const double beta_act = sh_.k_active * sh_.g_normal, beta_pass = sh_.k_passive * sh_.g_normal;
-    const double extends = sh_.active_strain * w.dx;  // du over the staggered cell
-    const double gravity = dt * sh_.g_along, friction = dt * sh_.friction, h_dry = sh_.h_dry;
-#pragma omp simd
-    for (int k = first; k < last; ++k) {
-      // the same arithmetic as staggered_trial_momentum, inlined for vectorisation
-      const double hbar = 0.5 * (hp[k] + hp[k + 1]);
-      const double beta = u[k + 1] - u[k] > extends ? beta_act : beta_pass;  // SavageHutter::k
-      const double trial = 0.5 * (m[k] + m[k + 1]) + 0.125 * (dm[k] - dm[k + 1]) -
-                           (flux[k + 1] * up[k + 1] - flux[k] * up[k]) - lambda * beta * hbar * (hp[k + 1] - hp[k]) +
-                           gravity * hbar;
-      const double m_star = SavageHutter::apply_friction(trial, friction * hbar);
-      ms[k] = hs[k] > h_dry ? m_star : 0.0;
-    }
+    return negative != 0;
   }
 
   /// Rarely needed: where a staggered cell would lose more mass through the centres than its
@@ -229,7 +222,8 @@ class CentralScheme {
       dms[k] = Limiter::slope(ms[k] - ms[k - 1], ms[k + 1] - ms[k]);
     }
 #pragma omp simd
-    for (int i = first; i < end; ++i) m_new[i] = 0.5 * (ms[i - 1] + ms[i]) + 0.125 * (dms[i - 1] - dms[i]);
+    for (int i = first; i < end; ++i)  // a cell between two held interfaces stays at rest
+      m_new[i] = held[i - 1] * held[i] != 0.0 ? 0.0 : 0.5 * (ms[i - 1] + ms[i]) + 0.125 * (dms[i - 1] - dms[i]);
 #pragma omp simd
     for (int k = first - 1; k < end; ++k) {
       // mass through x_{k+1/2}: the part of staggered cell k right of it, less what was there, plus
@@ -237,8 +231,6 @@ class CentralScheme {
       const double through = 0.5 * hs[k] + 0.125 * dhs[k] - (0.5 * h[k + 1] - 0.125 * dh[k + 1]) + flux[k + 1];
       phi[k] = held[k] != 0.0 ? 0.0 : through;
     }
-#pragma omp simd
-    for (int i = first; i < end; ++i) m_new[i] = held[i - 1] != 0.0 && held[i] != 0.0 ? 0.0 : m_new[i];
     impose_end(w, upstream, first - 1, dt, lambda);
     impose_end(w, downstream, end - 1, dt, lambda);
     int negative = 0;
@@ -253,23 +245,23 @@ class CentralScheme {
     return {phi[first - 1] * w.dx, -phi[end - 1] * w.dx};
   }
 
-  /// Writes the new cell values into the state (u := 0 and m := 0 on dry cells) and the wave speeds.
+  /// Makes the new cell values the state (m := 0 on dry cells, u = m/h) and records the wave speeds;
+  /// the arrays are swapped, not copied (ghost cells are refilled at the start of every step).
   void commit(State& w) {
     const int first = State::ghosts, end = State::ghosts + n_;
     const double* __restrict h_new = h_new_.data();
-    const double* __restrict m_new = m_new_.data();
-    double* __restrict h = w.h.data();
-    double* __restrict m = w.m.data();
+    double* __restrict m_new = m_new_.data();
     double* __restrict u = w.u.data();
     double* __restrict speed = speed_.data();
     const double h_dry = sh_.h_dry, beta_max = std::max(sh_.k_active, sh_.k_passive) * sh_.g_normal;
 #pragma omp simd
     for (int i = first; i < end; ++i) {
-      h[i] = h_new[i];
-      m[i] = h_new[i] > h_dry ? m_new[i] : 0.0;
-      u[i] = m[i] / std::max(h_new[i], h_dry);
+      m_new[i] = h_new[i] > h_dry ? m_new[i] : 0.0;
+      u[i] = m_new[i] / std::max(h_new[i], h_dry);
       speed[i] = std::abs(u[i]) + std::sqrt(beta_max * h_new[i]);  // SavageHutter::max_speed
     }
+    w.h.swap(h_new_);
+    w.m.swap(m_new_);
   }
 
   /// Replaces the mass flux through an end by its exact value: zero for a wall, the gate's delivery
@@ -280,7 +272,7 @@ class CentralScheme {
       case End::Type::wall: phi_[k] = 0.0; break;
       case End::Type::outflow: break;
       case End::Type::gate: {
-        const double beta = sh_.k(w.u[k + 1] - w.u[k], w.dx) * sh_.g_normal;
+        const double beta = (w.u[k + 1] - w.u[k] > sh_.active_strain * w.dx ? beta_active_ : beta_passive_);
         const double q = end.depth * end.velocity;
         const double gate_momentum = end.share * lambda * (q * end.velocity + 0.5 * beta * end.depth * end.depth);
         m_new_[k + 1] += gate_momentum - interface_momentum_flux(w, k, dt, lambda);
@@ -295,7 +287,7 @@ class CentralScheme {
   /// and pressure as seen from cell k), less half of its gravity and friction impulse.
   double interface_momentum_flux(const State& w, int k, double dt, double lambda) const {
     const double trial = staggered_trial_momentum(w, k, dt, lambda);
-    const double beta = sh_.k(w.u[k + 1] - w.u[k], w.dx) * sh_.g_normal;
+    const double beta = (w.u[k + 1] - w.u[k] > sh_.active_strain * w.dx ? beta_active_ : beta_passive_);
     const double gravity_and_friction = (ms_[k] - trial) + dt * sh_.g_along * 0.5 * (hp_[k] + hp_[k + 1]);
     return 0.5 * ms_[k] + 0.125 * dms_[k] - (0.5 * w.m[k + 1] - 0.125 * dm_[k + 1]) + flux_[k + 1] * up_[k + 1] +
            lambda * 0.5 * beta * hp_[k + 1] * hp_[k + 1] - 0.5 * gravity_and_friction;
@@ -324,10 +316,10 @@ class CentralScheme {
 
   SavageHutter sh_;
   int n_;
+  double beta_active_, beta_passive_;  // K g cos(zeta), m/s^2
   double max_speed_ = 0.0;
   Eigen::ArrayXd dh_, dm_;          // limited differences of the cell averages
-  Eigen::ArrayXd beta_;             // K g cos(zeta) of each cell for the predictor's Jacobian
-  Eigen::ArrayXd hp_, mp_, up_;     // half-step values at the centres
+  Eigen::ArrayXd hp_, up_;          // half-step depth and velocity at the centres
   Eigen::ArrayXd flux_;             // lambda m^{n+1/2}: mass through each centre, per dx
   Eigen::ArrayXd hs_, ms_;          // staggered cell averages at t + dt
   Eigen::ArrayXd dhs_, dms_;        // their limited differences

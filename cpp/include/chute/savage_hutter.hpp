@@ -41,7 +41,7 @@ struct SavageHutter {
   double g_along = 0.0;     // m/s^2, g sin(zeta) (zero when net driving is switched off)
   double friction = 0.0;    // m/s^2, g cos(zeta) tan(delta): bound of the Coulomb bed friction
   double h_dry = 1e-6;      // m, below this depth a cell is dry and u := 0
-  double active_strain = 1.0;  // 1/s, du/dx above which the flow counts as extending (K active)
+  double active_strain = 0.5;  // 1/s, du/dx above which the flow counts as extending (K active)
 
   static SavageHutter from(const Scenario& s) {
     SavageHutter p;

@@ -30,7 +30,7 @@ struct PhysicsOptions {
   Friction friction = Friction::coulomb;
   bool net_driving = true;  // false: the paper's "s = 0" (no along-slope gravity, no friction)
   double gravity = 9.81;    // m/s^2
-  double active_strain_rate = 1.0;  // 1/s, K is active only where du/dx exceeds this (0: any extension)
+  double active_strain_rate = 0.5;  // 1/s, K is active only where du/dx exceeds this (0: any extension)
 };
 
 enum class InitialKind { dry, dam_break, block };

@@ -573,7 +573,8 @@ inline void validate(const Scenario& s, std::string_view source = "<scenario>") 
 }
 
 /// Parses TOML text into a validated Scenario. `overrides` are `key=value` strings as given to `--set`.
-/// A missing output.times becomes paper_panel_times(t_end), after overrides.
+/// A missing output.times becomes paper_panel_times(t_end) (just t_end if no panel comes before it),
+/// after overrides.
 inline Scenario parse_scenario(std::string_view toml_text, std::string_view source = "<scenario>",
                                const std::vector<std::string>& overrides = {}) {
   using namespace scenario_io;
@@ -584,7 +585,10 @@ inline Scenario parse_scenario(std::string_view toml_text, std::string_view sour
   Scenario s;
   for (const auto& spec : specs())
     if (const toml::node* n = root[spec.section][spec.name].node()) spec.read(s, *n, origin(spec.key()));
-  if (!root["output"]["times"]) s.output.times = paper_panel_times(s.output.t_end);
+  if (!root["output"]["times"]) {
+    s.output.times = paper_panel_times(s.output.t_end);
+    if (s.output.times.empty()) s.output.times = {s.output.t_end};
+  }
   check_scenario(s, origin);
   return s;
 }

@@ -1,0 +1,22 @@
+"""chute: shock waves in rapid granular chute flows.
+
+The Savage-Hutter equations with active/passive earth pressure and Coulomb bed friction, solved by
+the NOC central scheme (Pudasaini & Kroener 2008, Phys. Rev. E 78, 041308)::
+
+    import chute
+    sc = chute.Scenario.default().with_values({"numerics.limiter": "superbee"})
+    res = chute.run(sc)                          # Result: x, time, h, u, series
+    chute.plot.panels(res, times=[1.0, 1.53, 2.59])
+"""
+
+from ._core import OutputError, ScenarioError, earth_pressure_coefficients, limiter_names, scenario_keys
+from ._core import version as __version__
+from . import plot
+from .results import Result, Series, load
+from .run import run
+from .scenario import Scenario
+
+__all__ = [
+    "Scenario", "Result", "Series", "run", "load", "plot", "ScenarioError", "OutputError",
+    "earth_pressure_coefficients", "limiter_names", "scenario_keys", "__version__",
+]

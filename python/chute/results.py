@@ -1,0 +1,133 @@
+"""Results of a run: snapshots of depth and velocity, and the time series of diagnostics."""
+
+from __future__ import annotations
+
+import os
+from typing import Iterator, Mapping
+
+import numpy as np
+
+from . import _core
+from .scenario import Scenario
+
+__all__ = ["Result", "Series", "load"]
+
+# name -> (units, long_name), from the C++ table that also writes the file
+SERIES_COLUMNS = {name: (units, long_name) for name, units, long_name in _core.series_columns()}
+_VARIABLES = {  # name -> (units, long_name) of the snapshot variables, as in the file
+    "x": ("m", "cell centre, along the bed from the gate"),
+    "time": ("s", "snapshot time"),
+    "h": ("m", "bed-normal flow depth"),
+    "u": ("m s-1", "depth-averaged velocity along the bed"),
+}
+
+
+def _frozen(a) -> np.ndarray:
+    a = np.array(a, dtype=float)
+    a.setflags(write=False)
+    return a
+
+
+class Series(Mapping):
+    """Read-only mapping of the series columns (1-D arrays, one row per sample), also as attributes:
+    time (s), volume, released, outflow (m^3), u_max (m/s), x_u_max (m), h_wall (m), front (m)."""
+
+    __slots__ = ("_columns",)
+
+    def __init__(self, columns: Mapping[str, np.ndarray]):
+        object.__setattr__(self, "_columns", {name: _frozen(v) for name, v in columns.items()})
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self._columns[name]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._columns)
+
+    def __len__(self) -> int:
+        return len(self._columns)
+
+    def __getattr__(self, name: str) -> np.ndarray:
+        if name.startswith("_"):  # not a column (and no recursion before __init__, e.g. in copy)
+            raise AttributeError(name)
+        try:
+            return self._columns[name]
+        except KeyError:
+            raise AttributeError(f"no series '{name}'; have {', '.join(self._columns)}") from None
+
+    def __setattr__(self, name, value):
+        raise AttributeError("Series is read-only")
+
+    def __reduce__(self):  # for copy and pickle
+        return Series, (self._columns,)
+
+    def __repr__(self) -> str:
+        return f"<Series of {len(self['time'])} rows: {', '.join(self._columns)}>"
+
+
+class Result:
+    """What a run produced. Arrays are read-only numpy arrays:
+
+    x (cells,) m, cell centres; time (snapshots,) s; h (snapshots, cells) m, bed-normal depth;
+    u (snapshots, cells) m/s, depth-averaged velocity; series, a :class:`Series`;
+    steps, time steps taken; complete, False if the run stopped early (then message says why);
+    scenario, the :class:`Scenario` that was run.
+    """
+
+    def __init__(self, data: Mapping, scenario: Scenario | None = None):
+        self.x = _frozen(data["x"])
+        self.time = _frozen(data["time"])
+        self.h = _frozen(data["h"])
+        self.u = _frozen(data["u"])
+        self.series = Series(data["series"])
+        self.steps = int(data["steps"])
+        self.complete = bool(data["complete"])
+        self.message = str(data["message"])
+        self.scenario = scenario if scenario is not None else Scenario.from_text(data["scenario"], "<result>")
+
+    def _data(self) -> dict:
+        return {"x": self.x, "time": self.time, "h": self.h, "u": self.u, "series": dict(self.series),
+                "steps": self.steps, "complete": self.complete, "message": self.message,
+                "scenario": self.scenario.toml}
+
+    def __reduce__(self):  # for copy and pickle (e.g. multiprocessing): arrays stay read-only
+        return Result, (self._data(), self.scenario)
+
+    def save(self, path: str | os.PathLike) -> None:
+        """Write HDF5 in the ``chute_sim`` layout (netCDF-4 compatible); raises OutputError."""
+        _core.save(path, self._data())
+
+    def snapshot(self, t: float) -> int:
+        """Index of the snapshot nearest to time t (s)."""
+        if self.time.size == 0:
+            raise ValueError("the result has no snapshots")
+        return int(np.argmin(np.abs(self.time - t)))
+
+    def to_xarray(self):
+        """An ``xarray.Dataset``: h, u on dims (time, x); the series on dim ``series_time``."""
+        try:
+            import xarray as xr
+        except ImportError as e:
+            raise ImportError("Result.to_xarray() needs xarray: pip install chute[xarray]") from e
+
+        def attrs(units_long_name):
+            return dict(zip(("units", "long_name"), units_long_name))
+
+        coords = {name: (name, getattr(self, name), attrs(_VARIABLES[name])) for name in ("x", "time")}
+        coords["series_time"] = ("series_time", self.series["time"], attrs(SERIES_COLUMNS["time"]))
+        data = {name: (("time", "x"), getattr(self, name), attrs(_VARIABLES[name])) for name in ("h", "u")}
+        data.update({name: ("series_time", v, attrs(SERIES_COLUMNS[name]))
+                     for name, v in self.series.items() if name != "time"})
+        return xr.Dataset(data, coords, attrs={"scenario": self.scenario.toml, "steps": self.steps,
+                                               "complete": int(self.complete), "message": self.message})
+
+    def __repr__(self) -> str:
+        state = "complete" if self.complete else f"incomplete: {self.message}"
+        t_end = f"{self.time[-1]:g}" if self.time.size else "-"
+        return (f"<Result {self.x.size} cells, {self.time.size} snapshots to t = {t_end} s, "
+                f"{len(self.series['time'])} series rows, {self.steps} steps, {state}>")
+
+
+def load(path: str | os.PathLike) -> Result:
+    """Read a result file written by ``chute_sim run`` or :meth:`Result.save`; raises OutputError."""
+    data = _core.load(path)
+    return Result(data, Scenario.from_text(data["scenario"], os.fspath(path)))

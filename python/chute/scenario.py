@@ -1,0 +1,151 @@
+"""Scenarios: every input of a run, validated by the C++ reader (the same as ``chute_sim``)."""
+
+from __future__ import annotations
+
+import copy
+import difflib
+import numbers
+import os
+from typing import Any, Iterable, Mapping
+
+from . import _core
+from ._core import ScenarioError
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python < 3.11
+    import tomli as tomllib
+
+__all__ = ["Scenario", "ScenarioError"]
+
+
+def toml_literal(value: Any, key: str = "value") -> str:
+    """``value`` as a TOML literal: bool, int, float (nan/inf pass through), str, or a (nested) sequence."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, numbers.Integral):
+        return str(int(value))
+    if isinstance(value, numbers.Real):
+        return repr(float(value))  # shortest round-trip text; nan and inf are TOML too
+    if isinstance(value, str):
+        return _basic_string(value)
+    if hasattr(value, "tolist"):  # numpy arrays and scalars
+        return toml_literal(value.tolist(), key)
+    if isinstance(value, (list, tuple)):
+        return "[" + ", ".join(toml_literal(v, key) for v in value) + "]"
+    raise TypeError(f"{key}: cannot write a {type(value).__name__} as a TOML value")
+
+
+_ESCAPES = {'"': '\\"', "\\": "\\\\", "\b": "\\b", "\t": "\\t", "\n": "\\n", "\f": "\\f", "\r": "\\r"}
+
+
+def _basic_string(s: str) -> str:
+    def escape(c: str) -> str:
+        if c in _ESCAPES:
+            return _ESCAPES[c]
+        return f"\\u{ord(c):04X}" if ord(c) < 0x20 or ord(c) == 0x7F else c
+
+    return '"' + "".join(escape(c) for c in s) + '"'
+
+
+class Scenario:
+    """An immutable, validated scenario.
+
+    It keeps the text it came from and the ``key=value`` overrides applied to it (exactly as
+    ``chute_sim --set``), and the normalized TOML with every value, defaults included. Values are
+    SI units, angles in degrees. Two scenarios are equal when their normalized TOML is.
+    """
+
+    __slots__ = ("_text", "_source", "_overrides", "_toml", "_data")
+
+    def __init__(self, text: str = "", source: str = "<defaults>", overrides: Iterable[str] = ()):
+        overrides = tuple(overrides)
+        normalized = _core.parse_scenario(text, source, list(overrides))
+        for name, value in [("_text", text), ("_source", source), ("_overrides", overrides),
+                            ("_toml", normalized), ("_data", tomllib.loads(normalized))]:
+            object.__setattr__(self, name, value)
+
+    def __setattr__(self, name, value):
+        raise AttributeError("Scenario is immutable; use with_values()")
+
+    def __reduce__(self):  # for copy and pickle: parse again
+        return Scenario, (self._text, self._source, self._overrides)
+
+    # --- construction ---
+
+    @classmethod
+    def default(cls) -> Scenario:
+        """The benchmark of Pudasaini & Kroener (2008): every key at its default."""
+        return cls()
+
+    @classmethod
+    def from_text(cls, text: str, source: str = "<text>", overrides: Iterable[str] = ()) -> Scenario:
+        """Parse TOML text; messages name ``source``."""
+        return cls(text, source, overrides)
+
+    @classmethod
+    def from_toml(cls, path: str | os.PathLike, overrides: Iterable[str] = ()) -> Scenario:
+        """Read a scenario file; ``overrides`` are ``key=value`` strings (TOML values) as for ``chute_sim --set``."""
+        path = os.fspath(path)
+        try:
+            with open(path, "rb") as f:
+                text = f.read().decode("utf-8")
+        except (OSError, UnicodeDecodeError) as e:
+            why = e.strerror if isinstance(e, OSError) and e.strerror else str(e)
+            raise ScenarioError(f"{path}: cannot read the scenario file: {why}") from None
+        return cls(text, path, overrides)
+
+    def with_values(self, values: Mapping[str, Any]) -> Scenario:
+        """A new scenario with ``{"section.key": value}`` overrides applied on top of this one's."""
+        items = [f"{key}={toml_literal(value, key)}" for key, value in values.items()]
+        return Scenario(self._text, self._source, self._overrides + tuple(items))
+
+    # --- reading ---
+
+    @property
+    def toml(self) -> str:
+        """The normalized TOML text: every key, defaults included (as stored in result files)."""
+        return self._toml
+
+    @property
+    def text(self) -> str:
+        """The TOML text the scenario was read from, before overrides."""
+        return self._text
+
+    @property
+    def source(self) -> str:
+        """Where the text came from (a path, "<defaults>", ...); error messages name it."""
+        return self._source
+
+    @property
+    def overrides(self) -> tuple[str, ...]:
+        """The ``key=value`` overrides applied to the source text, in order."""
+        return self._overrides
+
+    def get(self, key: str) -> Any:
+        """The value of a dotted key such as ``"channel.slope"``; KeyError for an unknown key."""
+        section, _, name = key.partition(".")
+        try:
+            return copy.deepcopy(self._data[section][name])
+        except KeyError:
+            close = difflib.get_close_matches(key, _core.scenario_keys(), n=1)
+            hint = f" (did you mean '{close[0]}'?)" if close else ""
+            raise KeyError(f"unknown key '{key}'{hint}") from None
+
+    __getitem__ = get
+
+    def to_dict(self) -> dict[str, dict[str, Any]]:
+        """The scenario as nested dicts, ``{"channel": {"slope": 50.0, ...}, ...}``."""
+        return copy.deepcopy(self._data)
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Scenario) and self._toml == other._toml
+
+    def __hash__(self) -> int:
+        return hash(self._toml)
+
+    def __repr__(self) -> str:
+        d = self._data
+        sets = f", overrides={list(self._overrides)!r}" if self._overrides else ""
+        return (f"<Scenario {self._source}{sets}: {d['channel']['length']} m at {d['channel']['slope']} deg, "
+                f"{d['numerics']['cells']} cells, {d['numerics']['limiter']}, t_end = {d['output']['t_end']} s>")

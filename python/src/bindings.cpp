@@ -1,0 +1,178 @@
+// chute._core: the pybind11 bindings. Scenarios cross as normalized TOML text, results as dicts of
+// numpy arrays (h, u are C-ordered (time, x), as in the HDF5 file). The time loop runs with the GIL
+// released and polls for Ctrl-C every 0.1 s of wall time.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <chrono>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "chute/chute.hpp"
+#include "chute/io/hdf5.hpp"
+#include "chute/io/scenario_toml.hpp"
+
+namespace py = pybind11;
+
+namespace {
+
+using RowMajor = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+py::array_t<double> to_numpy(const double* data, py::ssize_t n) { return py::array_t<double>(n, data); }
+
+py::array_t<double> to_numpy(const Eigen::ArrayXXd& a) {
+  py::array_t<double> out({py::ssize_t(a.rows()), py::ssize_t(a.cols())});
+  Eigen::Map<RowMajor>(out.mutable_data(), a.rows(), a.cols()) = a;
+  return out;
+}
+
+Array to_array(py::handle value, const std::string& name, int ndim) {
+  Array a = py::cast<Array>(value);
+  if (a.ndim() != ndim)
+    throw py::value_error(name + " must be " + std::to_string(ndim) + "-D, got " + std::to_string(a.ndim()) + "-D");
+  return a;
+}
+
+std::vector<double> to_vector(py::handle value, const std::string& name) {
+  const Array a = to_array(value, name, 1);
+  return {a.data(), a.data() + a.size()};
+}
+
+Eigen::ArrayXd to_eigen(py::handle value, const std::string& name) {
+  const Array a = to_array(value, name, 1);
+  return Eigen::Map<const Eigen::ArrayXd>(a.data(), a.size());
+}
+
+Eigen::ArrayXXd to_eigen_2d(py::handle value, const std::string& name) {
+  const Array a = to_array(value, name, 2);
+  return Eigen::Map<const RowMajor>(a.data(), a.shape(0), a.shape(1));
+}
+
+// --- Result <-> dict: the one place that names the fields (the series columns come from hdf5.hpp) ---
+
+py::dict to_dict(const chute::Result& r) {
+  py::dict series;
+  for (const auto& c : chute::h5detail::series_columns()) {
+    const std::vector<double>& v = r.series.*c.member;
+    series[c.name] = to_numpy(v.data(), py::ssize_t(v.size()));
+  }
+  py::dict d;
+  d["x"] = to_numpy(r.x.data(), r.x.size());
+  d["time"] = to_numpy(r.time.data(), py::ssize_t(r.time.size()));
+  d["h"] = to_numpy(r.h);
+  d["u"] = to_numpy(r.u);
+  d["series"] = series;
+  d["steps"] = r.steps;
+  d["complete"] = r.complete;
+  d["message"] = r.message;
+  d["scenario"] = r.scenario_toml;
+  return d;
+}
+
+chute::Result from_dict(const py::dict& d) {
+  chute::Result r;
+  r.x = to_eigen(d["x"], "x");
+  r.time = to_vector(d["time"], "time");
+  r.h = to_eigen_2d(d["h"], "h");
+  r.u = to_eigen_2d(d["u"], "u");
+  const py::dict series = d["series"].cast<py::dict>();
+  for (const auto& c : chute::h5detail::series_columns())
+    r.series.*c.member = to_vector(series[c.name], std::string("series['") + c.name + "']");
+  r.steps = d["steps"].cast<long long>();
+  r.complete = d["complete"].cast<bool>();
+  r.message = d["message"].cast<std::string>();
+  r.scenario_toml = d["scenario"].cast<std::string>();
+  return r;
+}
+
+// --- entry points ---
+
+py::dict run(const std::string& text, const std::string& source, const std::vector<std::string>& overrides,
+             const std::optional<py::object>& h0, const std::optional<py::object>& u0) {
+  const chute::Scenario s = chute::parse_scenario(text, source, overrides);
+  if (h0.has_value() != u0.has_value()) throw py::value_error("give both initial h and u, or neither");
+  chute::Simulation sim = h0 ? chute::Simulation(s, chute::initial_state(s, to_eigen(*h0, "h"), to_eigen(*u0, "u")))
+                             : chute::Simulation(s);
+
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point last = Clock::now();
+  bool interrupted = false;
+  // called after every step without the GIL: take it briefly every 0.1 s to let Python see Ctrl-C
+  auto progress = [&](double, long long) {
+    if (Clock::now() - last < std::chrono::milliseconds(100)) return true;
+    last = Clock::now();
+    py::gil_scoped_acquire gil;
+    interrupted = PyErr_CheckSignals() != 0;  // sets KeyboardInterrupt (or the handler's error)
+    return !interrupted;
+  };
+  chute::Result result;
+  {
+    py::gil_scoped_release nogil;
+    result = chute::simulate(sim, progress);
+  }
+  if (interrupted) throw py::error_already_set();
+  result.scenario_toml = chute::to_toml(s);
+  return to_dict(result);
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "chute's C++ core: scenario parsing, the solver and HDF5 I/O (use the chute package instead)";
+  m.attr("version") = CHUTE_VERSION;
+
+  auto scenario_error = py::register_exception<chute::ScenarioError>(m, "ScenarioError", PyExc_ValueError);
+  auto output_error = py::register_exception<chute::OutputError>(m, "OutputError", PyExc_OSError);
+  scenario_error.attr("__module__") = "chute";
+  scenario_error.attr("__doc__") = "A scenario key is unknown, of the wrong type or out of range.";
+  output_error.attr("__module__") = "chute";
+  output_error.attr("__doc__") = "A result file cannot be written or read.";
+
+  m.def(
+      "parse_scenario",
+      [](const std::string& text, const std::string& source, const std::vector<std::string>& overrides) {
+        return chute::to_toml(chute::parse_scenario(text, source, overrides));
+      },
+      py::arg("text"), py::arg("source") = "<scenario>", py::arg("overrides") = std::vector<std::string>{},
+      "Validate TOML text with `key=value` overrides (as chute_sim --set);\n"
+      "return the normalized TOML with every value.");
+  m.def("scenario_keys", [] { return chute::scenario_keys(); }, "All scenario keys, dotted, in file order.");
+  m.def("limiter_names", [] {
+    const auto names = chute::limiter_names();
+    return std::vector<std::string>(names.begin(), names.end());
+  }, "Names accepted by numerics.limiter.");
+  m.def("series_columns", [] {
+    std::vector<std::tuple<std::string, std::string, std::string>> out;
+    for (const auto& c : chute::h5detail::series_columns()) out.emplace_back(c.name, c.units, c.long_name);
+    return out;
+  }, "The series variables as (name, units, long_name), in file order.");
+  m.def(
+      "earth_pressure_coefficients",
+      [](double phi, double delta) {
+        const auto k = chute::savage_hutter_k(chute::radians(phi), chute::radians(delta));
+        return std::make_pair(k.active, k.passive);
+      },
+      py::arg("internal_friction"), py::arg("bed_friction"),
+      "Savage-Hutter (K_act, K_pass) for friction angles phi, delta in degrees; ValueError if delta > phi.");
+  m.def("run", &run, py::arg("text"), py::arg("source") = "<scenario>",
+        py::arg("overrides") = std::vector<std::string>{}, py::arg("h") = py::none(), py::arg("u") = py::none(),
+        "Run a scenario given as for parse_scenario (optionally from initial cell arrays h in m, u in m/s);\n"
+        "return the result dict.");
+  m.def(
+      "save",
+      [](const std::filesystem::path& path, const py::dict& result) {
+        chute::write_result(path.string(), from_dict(result), CHUTE_VERSION);
+      },
+      py::arg("path"), py::arg("result"), "Write a result dict to HDF5 (atomically, the chute_sim layout).");
+  m.def(
+      "load", [](const std::filesystem::path& path) { return to_dict(chute::read_result(path.string())); },
+      py::arg("path"), "Read a result file written by chute_sim or save().");
+  m.def(
+      "check_writable", [](const std::filesystem::path& path) { chute::check_writable(path.string()); },
+      py::arg("path"), "Raise OutputError unless a file can be created at path.");
+}

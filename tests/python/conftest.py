@@ -1,0 +1,31 @@
+"""Shared fixtures: the paper's benchmark on a coarse grid (200 cells, to t = 3 s), run once."""
+
+import os
+import shutil
+import sysconfig
+from pathlib import Path
+
+import matplotlib
+import pytest
+
+matplotlib.use("Agg")
+
+import chute  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[2]
+COARSE = {"numerics.cells": 200, "output.t_end": 3.0}
+
+
+def installed_program(name):
+    """The program from this environment's scripts folder (where the wheel puts it), else from PATH."""
+    return shutil.which(name, path=os.pathsep.join([sysconfig.get_path("scripts"), os.environ.get("PATH", "")]))
+
+
+@pytest.fixture(scope="session")
+def coarse():
+    return chute.Scenario.default().with_values(COARSE)
+
+
+@pytest.fixture(scope="session")
+def coarse_result(coarse):
+    return chute.run(coarse)

@@ -1,0 +1,85 @@
+"""The command lines as subprocesses: chute_sim and chute give the same results as chute.run."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from matplotlib.image import imread
+
+import chute
+from conftest import COARSE, installed_program
+
+CHUTE_SIM = installed_program("chute_sim")
+CHUTE = installed_program("chute")
+SETS = [arg for key, value in COARSE.items() for arg in ("--set", f"{key}={value}")]
+
+
+def command(name):
+    """The argv prefix of a command line program, skipping the test if it is not installed."""
+    if name == "chute -m":
+        return [sys.executable, "-m", "chute.cli"]
+    path = {"chute_sim": CHUTE_SIM, "chute": CHUTE}[name]
+    if path is None:
+        pytest.skip(f"{name} is not installed (pip install . puts it in the environment's scripts folder)")
+    return [path]
+
+
+def call(argv):
+    return subprocess.run(argv, capture_output=True, text=True, timeout=300)
+
+
+@pytest.fixture
+def empty_scenario(tmp_path):
+    path = tmp_path / "defaults.toml"
+    path.write_text("")
+    return path
+
+
+@pytest.mark.parametrize("program", ["chute_sim", "chute -m", "chute"])
+def test_cli_run_equals_chute_run(program, empty_scenario, tmp_path, coarse_result):
+    out = tmp_path / "out.h5"
+    done = call(command(program) + ["run", str(empty_scenario), "-o", str(out), "-q"] + SETS)
+    assert done.returncode == 0, done.stderr
+    cli = chute.load(out)
+    np.testing.assert_array_equal(cli.h, coarse_result.h)  # same code path, deterministic
+    np.testing.assert_array_equal(cli.u, coarse_result.u)
+    assert cli.steps == coarse_result.steps and cli.scenario == coarse_result.scenario
+
+
+@pytest.mark.parametrize("program", ["chute_sim", "chute -m", "chute"])
+def test_bad_scenario_exits_2_and_writes_nothing(program, empty_scenario, tmp_path):
+    out = tmp_path / "out.h5"
+    done = call(command(program) + ["run", str(empty_scenario), "-o", str(out), "--set", "numerics.cfl=0.7"])
+    assert done.returncode == 2
+    assert "numerics.cfl = 0.7 is out of range" in done.stderr and "Traceback" not in done.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["defaults.toml"]
+
+
+@pytest.mark.parametrize("args, status, message", [
+    (["run", "missing.toml", "-o", "out.h5"], 2, "chute: missing.toml: cannot read the scenario file"),
+    (["run", "{scenario}", "-o", "no/such/folder/out.h5"], 1, "chute: cannot write 'no/such/folder/out.h5'"),
+    (["plot", "missing.h5", "-o", "fig.png"], 1, "chute: cannot read 'missing.h5': no such file"),
+    (["run", "{scenario}"], 2, "the following arguments are required: -o/--output"),
+])
+def test_chute_errors(args, status, message, empty_scenario, tmp_path):
+    argv = command("chute -m") + [a.format(scenario=empty_scenario) for a in args]
+    done = subprocess.run(argv, capture_output=True, text=True, cwd=tmp_path, timeout=60)
+    assert done.returncode == status
+    assert message in done.stderr and "Traceback" not in done.stderr
+
+
+def test_chute_plot_writes_a_png(coarse_result, tmp_path):
+    result, figure = tmp_path / "coarse.h5", tmp_path / "panels.png"
+    coarse_result.save(result)
+    done = call(command("chute") + ["plot", str(result), "-o", str(figure), "--times", "1.0", "2.0", "--dpi", "80"])
+    assert done.returncode == 0, done.stderr
+    image = imread(figure)
+    assert image.ndim == 3 and image.shape[0] > 100
+    red = (image[..., 0] > 0.8) & (image[..., 1] < 0.3) & (image[..., 2] < 0.3)
+    assert red.sum() > 100
+
+
+def test_version():
+    done = call(command("chute -m") + ["--version"])
+    assert done.returncode == 0 and done.stdout.strip() == f"chute {chute.__version__}"
