@@ -29,7 +29,7 @@ class CentralScheme {
       : sh_(physics), n_(cells), beta_active_(physics.k_active * physics.g_normal),
         beta_passive_(physics.k_passive * physics.g_normal) {
     const int p = cells + 2 * State::ghosts;
-    for (auto* a : {&dh_, &dm_, &hp_, &up_, &flux_, &hs_, &ms_, &dhs_, &dms_, &phi_, &h_new_, &m_new_, &speed_, &held_})
+    for (auto* a : {&dh_, &dm_, &hp_, &up_, &flux_, &hs_, &ms_, &dhs_, &dms_, &phi_, &h_new_, &m_new_, &held_})
       a->setZero(p);
   }
 
@@ -47,6 +47,10 @@ class CentralScheme {
     if (downstream.type == End::Type::wall) mirror_staggered(State::ghosts + n_ - 1, +1);
     return project(w, dt, lambda, upstream, downstream);
   }
+
+  /// Depth moved through the interfaces x_{i-1/2}, i = 0..cells, during the last step, per dx
+  /// (positive downstream): the fluxes that materials are transported with.
+  auto interface_flux() const { return phi_.segment(State::ghosts - 1, n_ + 1); }
 
   /// Largest |u| + sqrt(beta h) over the interior after the last step (or after `measure`).
   double max_speed() const { return max_speed_; }
@@ -241,7 +245,6 @@ class CentralScheme {
     }
     if (negative) keep_depth_positive(w, first, end);
     commit(w);
-    max_speed_ = speed_.segment(first, n_).maxCoeff();
     return {phi[first - 1] * w.dx, -phi[end - 1] * w.dx};
   }
 
@@ -252,14 +255,15 @@ class CentralScheme {
     const double* __restrict h_new = h_new_.data();
     double* __restrict m_new = m_new_.data();
     double* __restrict u = w.u.data();
-    double* __restrict speed = speed_.data();
     const double h_dry = sh_.h_dry, beta_max = std::max(sh_.k_active, sh_.k_passive) * sh_.g_normal;
-#pragma omp simd
+    double fastest = 0.0;
+#pragma omp simd reduction(max : fastest)
     for (int i = first; i < end; ++i) {
       m_new[i] = h_new[i] > h_dry ? m_new[i] : 0.0;
       u[i] = m_new[i] / std::max(h_new[i], h_dry);
-      speed[i] = std::abs(u[i]) + std::sqrt(beta_max * h_new[i]);  // SavageHutter::max_speed
+      fastest = std::max(fastest, std::abs(u[i]) + std::sqrt(beta_max * h_new[i]));  // SavageHutter::max_speed
     }
+    max_speed_ = fastest;
     w.h.swap(h_new_);
     w.m.swap(m_new_);
   }
@@ -326,7 +330,6 @@ class CentralScheme {
   Eigen::ArrayXd phi_;              // mass through the interfaces x_{k+1/2}, per dx
   Eigen::ArrayXd h_new_, m_new_;
   Eigen::ArrayXd held_;             // 1 where interface x_{k+1/2} is held at rest by friction, else 0
-  Eigen::ArrayXd speed_;            // |u| + sqrt(beta h) per cell, for the CFL bound
 };
 
 }  // namespace chute

@@ -1,0 +1,64 @@
+// Small helpers shared by the solver tests (not a test itself: the glob only picks up test_*.cpp).
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <tuple>
+
+#include "chute/chute.hpp"
+
+namespace chute_test {
+
+/// std::tuple<A, B, ...> -> ::testing::Types<A, B, ...>, for typed tests over chute::all_limiters.
+template <class Tuple>
+struct AsTestingTypes;
+template <class... T>
+struct AsTestingTypes<std::tuple<T...>> {
+  using type = ::testing::Types<T...>;
+};
+template <class Tuple>
+using AsTestingTypesT = typename AsTestingTypes<Tuple>::type;
+
+/// Prints a limiter type's name in typed-test output (gtest's NameGenerator protocol).
+struct LimiterName {
+  template <class L>
+  static std::string GetName(int) {
+    return std::string(L::name);
+  }
+};
+
+inline double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
+
+/// The shallow-water limit of eq. (1): K = 1, flat frictionless bed, open ends, nothing from a silo.
+inline chute::Scenario shallow_water(double length, int cells, const std::string& limiter = "minmod") {
+  chute::Scenario s;
+  s.channel.length = length;
+  s.channel.slope = 0.0;
+  s.physics.earth_pressure = chute::EarthPressure::hydrostatic;
+  s.physics.friction = chute::Friction::none;
+  s.physics.gravity = 9.81;
+  s.boundary.upstream = chute::BoundaryKind::outflow;
+  s.boundary.downstream = chute::BoundaryKind::outflow;
+  s.inflow.volume = 0.0;
+  s.numerics.cells = cells;
+  s.numerics.limiter = limiter;
+  s.output.times.clear();
+  return s;
+}
+
+/// SavageHutter constants set directly: flat, frictionless, the given K's.
+inline chute::SavageHutter constants(double k_active, double k_passive, double g = 9.81) {
+  chute::SavageHutter p;
+  p.k_active = k_active;
+  p.k_passive = k_passive;
+  p.g_normal = g;
+  p.g_along = 0.0;
+  p.friction = 0.0;
+  p.h_dry = 1e-6;
+  return p;
+}
+
+}  // namespace chute_test
