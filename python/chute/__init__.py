@@ -5,7 +5,8 @@ the NOC central scheme (Pudasaini & Kroener 2008, Phys. Rev. E 78, 041308)::
 
     import chute
     sc = chute.Scenario.default().with_values({"numerics.limiter": "superbee"})
-    res = chute.run(sc)                          # Result: x, time, h, u, series
+    res = chute.run(sc)                          # Result: x, time, h, u, series, impact_time, ...
+    res.summary()                                # impact, stop, final heap, mass balance
     chute.plot.panels(res, times=[1.0, 1.53, 2.59])
 """
 

@@ -12,8 +12,9 @@ from .scenario import Scenario
 
 __all__ = ["Result", "Series", "load"]
 
-# name -> (units, long_name), from the C++ table that also writes the file
+# name -> (units, long_name), from the C++ tables that also write the file (definitions: diagnostics.hpp)
 SERIES_COLUMNS = {name: (units, long_name) for name, units, long_name in _core.series_columns()}
+EVENTS = {name: (units, long_name) for name, units, long_name in _core.event_attributes()}
 _VARIABLES = {  # name -> (units, long_name) of the snapshot variables, as in the file
     "x": ("m", "cell centre, along the bed from the gate"),
     "time": ("s", "snapshot time"),
@@ -29,8 +30,8 @@ def _frozen(a) -> np.ndarray:
 
 
 class Series(Mapping):
-    """Read-only mapping of the series columns (1-D arrays, one row per sample), also as attributes:
-    time (s), volume, released, outflow (m^3), u_max (m/s), x_u_max (m), h_wall (m), front (m)."""
+    """Read-only mapping of the series columns (1-D arrays, one row per sample), also as attributes;
+    names, units and descriptions in ``chute.results.SERIES_COLUMNS`` (time, volume, u_max, shock, ...)."""
 
     __slots__ = ("_columns",)
 
@@ -69,8 +70,9 @@ class Result:
 
     x (cells,) m, cell centres; time (snapshots,) s; h (snapshots, cells) m, bed-normal depth;
     u (snapshots, cells) m/s, depth-averaged velocity; series, a :class:`Series`;
-    steps, time steps taken; complete, False if the run stopped early (then message says why);
-    scenario, the :class:`Scenario` that was run.
+    impact_time (s), impact_velocity (m/s), stop_time (s), the events (floats, NaN if they did not
+    happen; see ``chute.results.EVENTS``); steps, time steps taken; complete, False if the run
+    stopped early (then message says why); scenario, the :class:`Scenario` that was run.
     """
 
     def __init__(self, data: Mapping, scenario: Scenario | None = None):
@@ -79,6 +81,8 @@ class Result:
         self.h = _frozen(data["h"])
         self.u = _frozen(data["u"])
         self.series = Series(data["series"])
+        for name in EVENTS:
+            setattr(self, name, float(data[name]))
         self.steps = int(data["steps"])
         self.complete = bool(data["complete"])
         self.message = str(data["message"])
@@ -86,8 +90,8 @@ class Result:
 
     def _data(self) -> dict:
         return {"x": self.x, "time": self.time, "h": self.h, "u": self.u, "series": dict(self.series),
-                "steps": self.steps, "complete": self.complete, "message": self.message,
-                "scenario": self.scenario.toml}
+                **{name: getattr(self, name) for name in EVENTS}, "steps": self.steps,
+                "complete": self.complete, "message": self.message, "scenario": self.scenario.toml}
 
     def __reduce__(self):  # for copy and pickle (e.g. multiprocessing): arrays stay read-only
         return Result, (self._data(), self.scenario)
@@ -95,6 +99,29 @@ class Result:
     def save(self, path: str | os.PathLike) -> None:
         """Write HDF5 in the ``chute_sim`` layout (netCDF-4 compatible); raises OutputError."""
         _core.save(path, self._data())
+
+    def summary(self) -> dict:
+        """The run in a few numbers (floats, NaN where undefined)::
+
+            impact_time      s     first time the front reaches the downstream end
+            impact_velocity  m/s   mean velocity sum(h u) / sum(h) of the last 5% of the channel then
+            stop_time        s     from then on the gate is closed and the mean speed below output.stop_speed
+            h_wall           m     depth next to the downstream end, last series row
+            support          m     distance from the downstream end to the shock, last row (NaN: no jump)
+            deposited        m^3   volume at rest, last row
+            u_max            m/s   largest u_max over all rows
+            released         m^3   volume released through the gate, last row
+            mass_error       1     |volume + outflow - released - volume(0)| / (volume(0) + released), last row
+        """
+        s = self.series
+        if s["time"].size == 0:
+            raise ValueError("the result has no series rows")
+        start = s["volume"][0]
+        balance = s["volume"][-1] + s["outflow"][-1] - s["released"][-1] - start
+        return {**{name: getattr(self, name) for name in EVENTS},
+                **{name: float(s[name][-1]) for name in ("h_wall", "support", "deposited")},
+                "u_max": float(s["u_max"].max()), "released": float(s["released"][-1]),
+                "mass_error": float(abs(balance) / (start + s["released"][-1]))}
 
     def snapshot(self, t: float) -> int:
         """Index of the snapshot nearest to time t (s)."""
@@ -118,7 +145,8 @@ class Result:
         data.update({name: ("series_time", v, attrs(SERIES_COLUMNS[name]))
                      for name, v in self.series.items() if name != "time"})
         return xr.Dataset(data, coords, attrs={"scenario": self.scenario.toml, "steps": self.steps,
-                                               "complete": int(self.complete), "message": self.message})
+                                               "complete": int(self.complete), "message": self.message,
+                                               **{name: getattr(self, name) for name in EVENTS}})
 
     def __repr__(self) -> str:
         state = "complete" if self.complete else f"incomplete: {self.message}"

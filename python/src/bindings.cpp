@@ -53,7 +53,7 @@ Eigen::ArrayXXd to_eigen_2d(py::handle value, const std::string& name) {
   return Eigen::Map<const RowMajor>(a.data(), a.shape(0), a.shape(1));
 }
 
-// --- Result <-> dict: the one place that names the fields (the series columns come from hdf5.hpp) ---
+// --- Result <-> dict: the one place that names the fields (series columns and events come from hdf5.hpp) ---
 
 py::dict to_dict(const chute::Result& r) {
   py::dict series;
@@ -67,6 +67,7 @@ py::dict to_dict(const chute::Result& r) {
   d["h"] = to_numpy(r.h);
   d["u"] = to_numpy(r.u);
   d["series"] = series;
+  for (const auto& e : chute::h5detail::event_attributes()) d[e.name] = r.events.*e.member;
   d["steps"] = r.steps;
   d["complete"] = r.complete;
   d["message"] = r.message;
@@ -83,6 +84,7 @@ chute::Result from_dict(const py::dict& d) {
   const py::dict series = d["series"].cast<py::dict>();
   for (const auto& c : chute::h5detail::series_columns())
     r.series.*c.member = to_vector(series[c.name], std::string("series['") + c.name + "']");
+  for (const auto& e : chute::h5detail::event_attributes()) r.events.*e.member = d[e.name].cast<double>();
   r.steps = d["steps"].cast<long long>();
   r.complete = d["complete"].cast<bool>();
   r.message = d["message"].cast<std::string>();
@@ -151,6 +153,11 @@ PYBIND11_MODULE(_core, m) {
     for (const auto& c : chute::h5detail::series_columns()) out.emplace_back(c.name, c.units, c.long_name);
     return out;
   }, "The series variables as (name, units, long_name), in file order.");
+  m.def("event_attributes", [] {
+    std::vector<std::tuple<std::string, std::string, std::string>> out;
+    for (const auto& e : chute::h5detail::event_attributes()) out.emplace_back(e.name, e.units, e.long_name);
+    return out;
+  }, "The events (scalar root attributes) as (name, units, long_name), in file order.");
   m.def(
       "earth_pressure_coefficients",
       [](double phi, double delta) {

@@ -5,6 +5,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -28,15 +30,13 @@ Result small_result() {
     }
   auto& s = r.series;
   s.time = {0, 0.2, 0.4, 0.6, 0.8};  // five samples, three snapshots: distinct dimensions
-  for (int k = 0; k < 5; ++k) {
-    s.volume.push_back(1e-3 * k);
-    s.released.push_back(2e-3 * k);
-    s.outflow.push_back(3e-3 * k);
-    s.u_max.push_back(0.1 * k);
-    s.x_u_max.push_back(0.2 * k);
-    s.h_wall.push_back(0.01 * k);
-    s.front.push_back(0.3 * k);
-  }
+  int column = 0;
+  for (const auto& c : chute::h5detail::series_columns())
+    if (c.member != &chute::Series::time) {
+      ++column;
+      for (int k = 0; k < 5; ++k) (s.*c.member).push_back(k == 2 ? chute::undefined : 1e-3 * column * k);
+    }
+  r.events = {0.9, 4.46, chute::undefined};
   r.steps = 1234;
   r.complete = false;
   r.scenario_toml = "[channel]\nlength = 2.0\n# Überlauf, φ = 33°\n";
@@ -54,14 +54,13 @@ void expect_same(const Result& a, const Result& b) {
   ASSERT_EQ(a.u.cols(), b.u.cols());
   EXPECT_TRUE((a.h == b.h).all());
   EXPECT_TRUE((a.u == b.u).all());
-  EXPECT_EQ(a.series.time, b.series.time);
-  EXPECT_EQ(a.series.volume, b.series.volume);
-  EXPECT_EQ(a.series.released, b.series.released);
-  EXPECT_EQ(a.series.outflow, b.series.outflow);
-  EXPECT_EQ(a.series.u_max, b.series.u_max);
-  EXPECT_EQ(a.series.x_u_max, b.series.x_u_max);
-  EXPECT_EQ(a.series.h_wall, b.series.h_wall);
-  EXPECT_EQ(a.series.front, b.series.front);
+  const auto same = [](double x, double y) { return x == y || (std::isnan(x) && std::isnan(y)); };
+  for (const auto& c : chute::h5detail::series_columns()) {
+    const auto &x = a.series.*c.member, &y = b.series.*c.member;
+    EXPECT_TRUE(std::equal(x.begin(), x.end(), y.begin(), y.end(), same)) << c.name;
+  }
+  for (const auto& e : chute::h5detail::event_attributes())
+    EXPECT_TRUE(same(a.events.*e.member, b.events.*e.member)) << e.name;
   EXPECT_EQ(a.steps, b.steps);
   EXPECT_EQ(a.complete, b.complete);
   EXPECT_EQ(a.scenario_toml, b.scenario_toml);
@@ -187,7 +186,8 @@ TEST_F(Hdf5, ReadingForeignFilesThrowsWithThePath) {
 
   // valid files with one piece removed
   const std::vector<std::pair<std::string, std::string>> removals = {
-      {"h", ""}, {"x", ""}, {"series/front", ""}, {"series", ""}, {"", "steps"}, {"", "scenario"}};
+      {"h", ""}, {"x", ""}, {"series/front", ""}, {"series", ""}, {"", "steps"}, {"", "scenario"},
+      {"", "stop_time"}};
   for (const auto& [link, attr] : removals) {
     const std::string path = file("foreign.h5");
     chute::write_result(path, small_result(), "1");

@@ -51,6 +51,7 @@ void expect_same(const Scenario& a, const Scenario& b) {
   EXPECT_EQ(a.output.t_end, b.output.t_end);
   EXPECT_EQ(a.output.times, b.output.times);
   EXPECT_EQ(a.output.series_interval, b.output.series_interval);
+  EXPECT_EQ(a.output.stop_speed, b.output.stop_speed);
 }
 
 /// The defaults as a run sees them: the struct defaults with the paper's panel times.
@@ -123,9 +124,9 @@ TEST(ScenarioToml, ToTomlWritesEveryKeyInSections) {
 
 TEST(ScenarioToml, Keys) {
   const auto keys = scenario_keys();
-  EXPECT_EQ(keys.size(), 33u);
+  EXPECT_EQ(keys.size(), 34u);
   EXPECT_EQ(keys.front(), "channel.length");
-  EXPECT_EQ(keys.back(), "output.front_depth");
+  EXPECT_EQ(keys.back(), "output.stop_speed");
   for (const char* key : {"physics.earth_pressure", "inflow.hydrograph", "numerics.limiter", "output.times"})
     EXPECT_NE(std::find(keys.begin(), keys.end(), key), keys.end()) << key;
 }

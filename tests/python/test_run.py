@@ -30,7 +30,7 @@ def test_coarse_run_shape(coarse, coarse_result):
     assert r.x == pytest.approx((np.arange(200) + 0.5) * 0.01, abs=1e-15)
     assert list(r.time) == [t for t in coarse["output.times"]] + [3.0]
     assert r.h.shape == r.u.shape == (r.time.size, 200)
-    assert r.steps > 0 and len(r.series) == 8 and r.series.time[-1] == 3.0
+    assert r.steps > 0 and len(r.series) == len(chute.results.SERIES_COLUMNS) and r.series.time[-1] == 3.0
     assert r.snapshot(1.53) == 3 and r.time[r.snapshot(100.0)] == 3.0
     assert "200 cells" in repr(r) and "complete" in repr(r)
     with pytest.raises(ValueError):

@@ -140,13 +140,20 @@ class CentralScheme {
   /// [x_k, x_k+1] minus the advective flux difference at the half step, minus the pressure
   /// K_{k+1/2} g cos(zeta) hbar (h_{k+1} - h_k) = K d(g cos(zeta) h^2/2) with ONE K for the control
   /// volume (the Savage-Hutter form: a switch of K between cells of equal depth exerts no force),
-  /// plus gravity on the trapezoidal mean depth hbar.
-  double staggered_trial_momentum(const State& w, int k, double dt, double lambda) const {
-    const double hbar = 0.5 * (hp_[k] + hp_[k + 1]);
-    const double beta = w.u[k + 1] - w.u[k] > sh_.active_strain * w.dx ? beta_active_ : beta_passive_;  // SavageHutter::k
-    return 0.5 * (w.m[k] + w.m[k + 1]) + 0.125 * (dm_[k] - dm_[k + 1]) -
-           (flux_[k + 1] * up_[k + 1] - flux_[k] * up_[k]) - lambda * beta * hbar * (hp_[k + 1] - hp_[k]) +
-           dt * sh_.g_along * hbar;
+  /// plus gravity on the trapezoidal mean depth hbar. Raw pointers, so that the loop vectorises.
+  struct Staggered {
+    const double *m, *u, *dm, *hp, *up, *flux;
+    double beta_active, beta_passive, extends, lambda, gravity;  // gravity: dt g sin(zeta)
+    double trial_momentum(int k) const {
+      const double hbar = 0.5 * (hp[k] + hp[k + 1]);
+      const double beta = u[k + 1] - u[k] > extends ? beta_active : beta_passive;  // SavageHutter::k
+      return 0.5 * (m[k] + m[k + 1]) + 0.125 * (dm[k] - dm[k + 1]) - (flux[k + 1] * up[k + 1] - flux[k] * up[k]) -
+             lambda * beta * hbar * (hp[k + 1] - hp[k]) + gravity * hbar;
+    }
+  };
+  Staggered staggered(const State& w, double dt, double lambda) const {
+    return {w.m.data(), w.u.data(), dm_.data(), hp_.data(), up_.data(), flux_.data(), beta_active_, beta_passive_,
+            sh_.active_strain * w.dx, lambda, dt * sh_.g_along};
   }
 
   /// Staggered depth and momentum at t + dt; if a depth would go negative, the centre fluxes are
@@ -167,14 +174,14 @@ class CentralScheme {
     const double* __restrict flux = flux_.data();
     double* __restrict hs = hs_.data();
     double* __restrict ms = ms_.data();
+    const Staggered cell = staggered(w, dt, lambda);
     const double friction = dt * sh_.friction, h_dry = sh_.h_dry;
     int negative = 0;
 #pragma omp simd reduction(| : negative)
     for (int k = first; k < last; ++k) {
       hs[k] = 0.5 * (h[k] + h[k + 1]) + 0.125 * (dh[k] - dh[k + 1]) - (flux[k + 1] - flux[k]);
       negative |= hs[k] < 0.0;
-      const double impulse = friction * 0.5 * (hp[k] + hp[k + 1]);
-      const double m_star = SavageHutter::apply_friction(staggered_trial_momentum(w, k, dt, lambda), impulse);
+      const double m_star = SavageHutter::apply_friction(cell.trial_momentum(k), friction * 0.5 * (hp[k] + hp[k + 1]));
       ms[k] = std::max(hs[k], 0.0) > h_dry ? m_star : 0.0;
     }
     return negative != 0;
@@ -224,17 +231,14 @@ class CentralScheme {
     for (int k = first - 1; k < end; ++k) {
       dhs[k] = Limiter::slope(hs[k] - hs[k - 1], hs[k + 1] - hs[k]);
       dms[k] = Limiter::slope(ms[k] - ms[k - 1], ms[k + 1] - ms[k]);
-    }
-#pragma omp simd
-    for (int i = first; i < end; ++i)  // a cell between two held interfaces stays at rest
-      m_new[i] = held[i - 1] * held[i] != 0.0 ? 0.0 : 0.5 * (ms[i - 1] + ms[i]) + 0.125 * (dms[i - 1] - dms[i]);
-#pragma omp simd
-    for (int k = first - 1; k < end; ++k) {
       // mass through x_{k+1/2}: the part of staggered cell k right of it, less what was there, plus
       // what left through the centre x_{k+1}
       const double through = 0.5 * hs[k] + 0.125 * dhs[k] - (0.5 * h[k + 1] - 0.125 * dh[k + 1]) + flux[k + 1];
       phi[k] = held[k] != 0.0 ? 0.0 : through;
     }
+#pragma omp simd
+    for (int i = first; i < end; ++i)  // a cell between two held interfaces stays at rest
+      m_new[i] = held[i - 1] * held[i] != 0.0 ? 0.0 : 0.5 * (ms[i - 1] + ms[i]) + 0.125 * (dms[i - 1] - dms[i]);
     impose_end(w, upstream, first - 1, dt, lambda);
     impose_end(w, downstream, end - 1, dt, lambda);
     int negative = 0;
@@ -290,7 +294,7 @@ class CentralScheme {
   /// staggered cell k, less what was there, plus what left it through the centre x_{k+1} (advection
   /// and pressure as seen from cell k), less half of its gravity and friction impulse.
   double interface_momentum_flux(const State& w, int k, double dt, double lambda) const {
-    const double trial = staggered_trial_momentum(w, k, dt, lambda);
+    const double trial = staggered(w, dt, lambda).trial_momentum(k);
     const double beta = (w.u[k + 1] - w.u[k] > sh_.active_strain * w.dx ? beta_active_ : beta_passive_);
     const double gravity_and_friction = (ms_[k] - trial) + dt * sh_.g_along * 0.5 * (hp_[k] + hp_[k + 1]);
     return 0.5 * ms_[k] + 0.125 * dms_[k] - (0.5 * w.m[k + 1] - 0.125 * dm_[k + 1]) + flux_[k + 1] * up_[k + 1] +

@@ -1,39 +1,151 @@
-/// Diagnostics of one state: volume, largest speed and where it is, depth at the downstream end,
-/// and the front (the paper's Fig. 11 and section IV B quantities). Pure functions of the state.
+/// Diagnostics of a run: per-state quantities (one series row each) and the run's events (scalars),
+/// the paper's Fig. 11 and section IV B / V C quantities. This header is where each quantity is
+/// defined, with its units; io/hdf5.hpp names them in files (same names) and Python shows the same.
+/// Everything here is a pure function of the state; the time loop (simulation.hpp) calls it.
 #pragma once
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "chute/state.hpp"
 
 namespace chute {
 
-struct Diagnostics {
-  double volume = 0.0;   // m^3 in the channel
-  double u_max = 0.0;    // m/s, largest |u| over cells deeper than front_depth
-  double x_u_max = 0.0;  // m, centre of that cell
-  double h_wall = 0.0;   // m, depth of the last cell (at the downstream wall)
-  double front = 0.0;    // m, downstream edge of the downslope-most cell deeper than front_depth (0 if none)
+inline constexpr double undefined = std::numeric_limits<double>::quiet_NaN();
+
+/// What `diagnose` needs besides the state.
+struct Gauge {
+  double width = 1.0;         // m, channel width: areas (per unit width) to volumes
+  double front_depth = 1e-4;  // m, a cell counts as reached by the flow ("deep") above this depth
+  double density = 1500.0;    // kg/m^3, bulk density, scales the wall force
+  double beta = 0.0;          // m/s^2, passive beta = K_pass g cos(zeta): pressure at the wall, Froude number
+  bool wall = true;           // the downstream end is a wall (else wall_force, wall_pressure are NaN)
 };
 
-/// front_depth: m, a cell counts as reached by the flow above this depth. The scheme's fronts carry
-/// a thin numerical precursor (and a deposit's toe a film of ~1e-5 m sliding on the steep bed), so
-/// the dry threshold itself would place the front too far ahead and report the film's speed as u_max.
-inline Diagnostics diagnose(const State& w, double width, double front_depth) {
+/// Speeds within this fraction of u_max count as the maximum: in a uniform stream the position of
+/// "the" maximum would otherwise be decided by round-off; ties go to the downstream-most cell.
+inline constexpr double speed_tie = 1e-3;
+
+/// Quantities of one state. "Deep" cells are those with h > front_depth: the scheme's fronts carry
+/// a thin numerical precursor (and a deposit's toe a film of ~1e-4 m sliding on the steep bed), which
+/// must not count as the front, the stream's speed or the deposit. Cell j has centre (j + 1/2) dx.
+///
+/// The granular jump (paper sec. V C: the shock position is "the position of the maximum velocity
+/// just in front of the transition"): let j* be the cell of x_u_max. A jump exists when some cell k
+/// downstream of j* is both at least twice as deep as j* and subcritical, |u_k| < sqrt(beta h_k)
+/// (Froude number below 1). Depth ratio 2 is the conjugate depth of a hydraulic jump entered at
+/// Froude number sqrt(3) = 1.7, so weaker (undular) jumps are not counted; the Froude condition keeps
+/// a thickening but still supercritical stream (the fronts before impact) from counting. Before
+/// impact the flow is supercritical everywhere downstream of its fastest cell: no jump. In the
+/// reflected bore (uniform stream, jump ~3 cells wide) shock lies up to 4 cells upstream of the exact
+/// jump and shock_depth within a cell of it (test_diagnostics.cpp).
+struct Diagnostics {
+  // m^3, in the channel (all cells)
+  double volume = 0.0;
+  // m/s, largest |u| over deep cells (0 if none moves)
+  double u_max = 0.0;
+  // m, centre of the downstream-most deep cell with |u| >= (1 - speed_tie) u_max; 0 if u_max = 0
+  double x_u_max = 0.0;
+  // m/s, mean speed sum(h |u|) / sum(h) over all cells: total momentum over volume (0 when empty)
+  double u_mean = 0.0;
+  // m, depth of the last cell, next to the downstream end
+  double h_wall = 0.0;
+  // m, downstream edge (j + 1) dx of the downstream-most deep cell (0 if none)
+  double front = 0.0;
+  // m, the jump's position: x_u_max when a jump exists, else NaN
+  double shock = undefined;
+  // m, when a jump exists: the interface (j + 1) dx of the largest rise h_{j+1} - h_j over j >= j*
+  double shock_depth = undefined;
+  // m, length - shock: the deposit's extent from the downstream end (paper sec. IV B), NaN without a jump
+  double support = undefined;
+  // m^3, at rest: deep cells with u == 0 exactly (the scheme holds resting cells at exactly 0)
+  double deposited = 0.0;
+  // N/m (per unit width), density (beta h^2 / 2 + h u^2) in the last cell; NaN unless the end is a wall
+  double wall_force = undefined;
+  // Pa, mean pressure over the wetted wall, wall_force / h_wall = density (beta h / 2 + u^2), 0 when dry
+  double wall_pressure = undefined;
+};
+
+inline Diagnostics diagnose(const State& w, const Gauge& g) {
   Diagnostics d;
-  double area = 0.0;
-  int last_wet = -1;
+  const auto h = w.depth();
+  const auto u = w.velocity();
+  double area = 0.0, momentum = 0.0, resting = 0.0;
+  int last_deep = -1;
   for (int j = 0; j < w.cells; ++j) {
-    const int i = w.first() + j;
-    area += w.h[i];
-    if (w.h[i] > front_depth && std::abs(w.u[i]) > d.u_max) d.u_max = std::abs(w.u[i]), d.x_u_max = w.centre(j);
-    if (w.h[i] > front_depth) last_wet = j;
+    area += h[j], momentum += h[j] * std::abs(u[j]);
+    if (!(h[j] > g.front_depth)) continue;
+    last_deep = j;
+    d.u_max = std::max(d.u_max, std::abs(u[j]));
+    if (u[j] == 0.0) resting += h[j];
   }
-  d.volume = area * w.dx * width;
-  d.h_wall = w.h[w.end() - 1];
-  d.front = last_wet < 0 ? 0.0 : (last_wet + 1) * w.dx;
+  d.volume = area * w.dx * g.width;
+  d.u_mean = area > 0.0 ? momentum / area : 0.0;
+  d.deposited = resting * w.dx * g.width;
+  d.front = (last_deep + 1) * w.dx;
+  const int last = w.cells - 1;
+  d.h_wall = h[last];
+  if (g.wall) {
+    d.wall_pressure = g.density * (0.5 * g.beta * h[last] + u[last] * u[last]);
+    d.wall_force = d.wall_pressure * h[last];
+  }
+  int top = -1;
+  for (int j = 0; j <= last_deep && d.u_max > 0.0; ++j)
+    if (h[j] > g.front_depth && std::abs(u[j]) >= (1.0 - speed_tie) * d.u_max) top = j;
+  if (top < 0) return d;
+  d.x_u_max = w.centre(top);
+  bool jump = false;
+  int steepest = top;
+  for (int k = top + 1; k <= last; ++k) {
+    jump = jump || (h[k] >= 2.0 * h[top] && u[k] * u[k] < g.beta * h[k]);
+    if (h[k] - h[k - 1] > h[steepest + 1] - h[steepest]) steepest = k - 1;
+  }
+  if (!jump) return d;
+  d.shock = d.x_u_max;
+  d.shock_depth = (steepest + 1) * w.dx;
+  d.support = w.cells * w.dx - d.shock;
   return d;
+}
+
+/// The front has reached the downstream end: front >= length - dx, i.e. one of the last two cells is
+/// deep. O(1), checked after every step for the impact time.
+inline bool front_at_end(const State& w, double front_depth) {
+  const auto h = w.depth();
+  return h[w.cells - 1] > front_depth || (w.cells > 1 && h[w.cells - 2] > front_depth);
+}
+
+/// The impact velocity, m/s: the mean velocity sum(h u) / sum(h) of the downstream 5% of the channel
+/// (the last cells / 20 cells, at least two), the velocity of the mass arriving at the end. Not the
+/// largest |u| there: that is the front's thin tip cell, whose speed varies with the grid (4.55 / 4.74
+/// m/s on 400 / 2000 cells for the paper case, against 4.36 / 4.55 m/s for the mean).
+inline double impact_velocity(const State& w) {
+  double area = 0.0, momentum = 0.0;
+  for (int j = std::max(0, w.cells - std::max(2, w.cells / 20)); j < w.cells; ++j)
+    area += w.depth()[j], momentum += w.momentum()[j];
+  return momentum / area;
+}
+
+/// The run's events (scalars; NaN when the event did not happen).
+struct Events {
+  // s, first time (0 or the end of a step) at which front_at_end holds: accurate to one step
+  double impact_time = undefined;
+  // m/s, impact_velocity(state) at impact_time
+  double impact_velocity = undefined;
+  // s, the first series row from which on, to the end of the run, the gate is closed (or there is none)
+  // and u_mean < output.stop_speed; NaN if the last row does not satisfy this. The mean speed, not
+  // u_max: the film at a deposit's toe (just above front_depth) keeps sliding at 0.3 m/s for good.
+  double stop_time = undefined;
+};
+
+/// shock_speed, m/s: the time derivative of a series column x by central differences over the rows,
+/// (x[k+1] - x[k-1]) / (t[k+1] - t[k-1]); NaN at the first and last rows and where a neighbour is NaN.
+/// The shock moves in whole cells, so on fine series rows the rate comes in bursts; smooth as needed.
+inline std::vector<double> rate(const std::vector<double>& t, const std::vector<double>& x) {
+  std::vector<double> v(x.size(), undefined);
+  for (std::size_t k = 1; k + 1 < x.size(); ++k) v[k] = (x[k + 1] - x[k - 1]) / (t[k + 1] - t[k - 1]);
+  return v;
 }
 
 }  // namespace chute

@@ -6,18 +6,19 @@
 #include <string>
 #include <vector>
 
+#include "chute/diagnostics.hpp"
+
 namespace chute {
 
-/// One row per series sample (see Output::series_interval).
+/// One row per series sample (see Output::series_interval). The diagnostics are defined, with units,
+/// in diagnostics.hpp; io/hdf5.hpp series_columns() lists the columns for files and Python.
 struct Series {
   std::vector<double> time;      // s
-  std::vector<double> volume;    // m^3 in the channel
   std::vector<double> released;  // m^3 that entered through the upstream boundary
   std::vector<double> outflow;   // m^3 that left through the boundaries
-  std::vector<double> u_max;     // m/s, largest |u| over wet cells
-  std::vector<double> x_u_max;   // m, where it is
-  std::vector<double> h_wall;    // m, depth in the cell next to the downstream end
-  std::vector<double> front;     // m, downslope-most wet point (0 when dry)
+  std::vector<double> volume, u_max, x_u_max, u_mean, h_wall, front, shock, shock_depth, support, deposited,
+      wall_force, wall_pressure;    // Diagnostics
+  std::vector<double> shock_speed;  // rate(time, shock), filled when the run ends
 
   std::size_t size() const { return time.size(); }
 };
@@ -28,6 +29,7 @@ struct Result {
   Eigen::ArrayXXd h;                // m, (snapshot, cell), bed-normal depth
   Eigen::ArrayXXd u;                // m/s, (snapshot, cell), depth-averaged velocity
   Series series;
+  Events events;                    // impact and stop (diagnostics.hpp)
   long long steps = 0;              // time steps taken
   bool complete = false;            // false if the run stopped before t_end
   std::string scenario_toml;        // the scenario with every value, defaults included

@@ -81,6 +81,7 @@ struct Output {
   std::vector<double> times;          // s, snapshot times (t_end is always the last snapshot)
   double series_interval = 0.005;     // s, spacing of rows in the series group; 0 = every step
   double front_depth = 1e-4;          // m, depth above which a cell counts as reached by the flow
+  double stop_speed = 0.01;           // m/s, the flow has stopped once the mean speed stays below this
 };
 
 struct Scenario {

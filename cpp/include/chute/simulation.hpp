@@ -70,7 +70,9 @@ class Simulation {
  public:
   explicit Simulation(const Scenario& s) : Simulation(s, initial_state(s)) {}
   Simulation(const Scenario& s, State initial)
-      : scenario_(s), physics_(SavageHutter::from(s)), state_(std::move(initial)), gate_(s.inflow, s.channel.width) {}
+      : scenario_(s), physics_(SavageHutter::from(s)), state_(std::move(initial)), gate_(s.inflow, s.channel.width),
+        gauge_{s.channel.width, s.output.front_depth, s.material.density, physics_.k_passive * physics_.g_normal,
+               s.boundary.downstream == BoundaryKind::wall} {}
 
   /// Runs from t = 0 to output.t_end. The observer provides
   ///   void snapshot(double t, const State&);   at t = 0 if requested, each output time and t_end
@@ -91,6 +93,7 @@ class Simulation {
   double time() const { return t_; }
   long long steps() const { return steps_; }
   const SavageHutter& physics() const { return physics_; }
+  const Events& events() const { return events_; }  // so far
 
  private:
   End end_for(BoundaryKind kind, double dt) const {
@@ -102,10 +105,25 @@ class Simulation {
     return {};
   }
 
-  Sample sample() const {
+  /// The impact, checked at t = 0 and after every step (O(1) until it happens).
+  void watch_impact() {
+    if (std::isnan(events_.impact_time) && front_at_end(state_, gauge_.front_depth))
+      events_.impact_time = t_, events_.impact_velocity = impact_velocity(state_);
+  }
+
+  /// One series row to the observer. A row is at rest when the gate is closed (or there is none) and
+  /// u_mean < output.stop_speed; the stop time is the first row of the last run of rows at rest.
+  template <class Observer>
+  void send_sample(Observer& observer) {
     const double width = scenario_.channel.width;
-    return {t_, gate_.released() * width, outflow_ * width,
-            diagnose(state_, width, scenario_.output.front_depth)};
+    const Diagnostics d = diagnose(state_, gauge_);
+    const bool gate_open = scenario_.boundary.upstream == BoundaryKind::inflow && gate_.open();
+    const bool at_rest = !gate_open && d.u_mean < scenario_.output.stop_speed;
+    if (!at_rest)
+      events_.stop_time = undefined;
+    else if (std::isnan(events_.stop_time))
+      events_.stop_time = t_;
+    observer.sample(Sample{t_, gate_.released() * width, outflow_ * width, d});
   }
 
   template <class Scheme, class Observer>
@@ -115,7 +133,8 @@ class Simulation {
     if (times.empty() || times.back() < out.t_end) times.push_back(out.t_end);
     std::size_t next = 0;
     if (times[next] <= 0.0) observer.snapshot(t_, state_), ++next;
-    observer.sample(sample());
+    watch_impact();
+    send_sample(observer);
     double next_sample = out.series_interval;
     const double dx = state_.dx;
     scheme.measure(state_);
@@ -141,9 +160,10 @@ class Simulation {
       if (down.type == End::Type::outflow) outflow_ -= moved.downstream;
       t_ = lands ? target : t_ + dt;
       ++steps_;
+      watch_impact();
       if (lands) observer.snapshot(t_, state_), ++next;
       if (t_ >= next_sample || next == times.size()) {
-        observer.sample(sample());
+        send_sample(observer);
         while (next_sample <= t_ && out.series_interval > 0.0) next_sample += out.series_interval;
       }
       if (!observer.proceed(t_, steps_)) return false;
@@ -159,6 +179,8 @@ class Simulation {
   SavageHutter physics_;
   State state_;
   SiloGate gate_;
+  Gauge gauge_;
+  Events events_;
   double t_ = 0.0;
   long long steps_ = 0;
   double outflow_ = 0.0;  // m^2 (per unit width) that left through outflow ends
@@ -176,9 +198,13 @@ struct Recorder {
   }
   void sample(const Sample& s) {
     Series& r = result.series;
-    r.time.push_back(s.time), r.volume.push_back(s.diagnostics.volume), r.released.push_back(s.released);
-    r.outflow.push_back(s.outflow), r.u_max.push_back(s.diagnostics.u_max), r.x_u_max.push_back(s.diagnostics.x_u_max);
-    r.h_wall.push_back(s.diagnostics.h_wall), r.front.push_back(s.diagnostics.front);
+    const Diagnostics& d = s.diagnostics;
+    r.time.push_back(s.time), r.released.push_back(s.released), r.outflow.push_back(s.outflow);
+    r.volume.push_back(d.volume), r.u_max.push_back(d.u_max), r.x_u_max.push_back(d.x_u_max);
+    r.u_mean.push_back(d.u_mean), r.h_wall.push_back(d.h_wall), r.front.push_back(d.front);
+    r.shock.push_back(d.shock), r.shock_depth.push_back(d.shock_depth);
+    r.support.push_back(d.support), r.deposited.push_back(d.deposited);
+    r.wall_force.push_back(d.wall_force), r.wall_pressure.push_back(d.wall_pressure);
   }
   bool proceed(double, long long) { return true; }
 
@@ -189,6 +215,8 @@ struct Recorder {
     result.h.resize(static_cast<Eigen::Index>(h.size()), n);
     result.u.resize(static_cast<Eigen::Index>(u.size()), n);
     for (std::size_t k = 0; k < h.size(); ++k) result.h.row(k) = h[k].transpose(), result.u.row(k) = u[k].transpose();
+    result.series.shock_speed = rate(result.series.time, result.series.shock);
+    result.events = sim.events();
     result.steps = sim.steps();
     return std::move(result);
   }

@@ -5,9 +5,10 @@
 ///   /time  float64 (time)     dimension scale "time", units s
 ///   /h, /u float64 (time, x)  row-major, scales attached
 ///   /series/time  float64 (time), dimension scale "time" of the group, units s
-///   /series/{volume, released, outflow, u_max, x_u_max, h_wall, front}  float64 (time)
+///   /series/<name>  float64 (time), units and long_name attributes, for each of series_columns()
 ///   root attributes: scenario, chute_version, message (scalar variable-length UTF-8 strings),
-///                    steps, cells (int64), complete (int8, 0 or 1)
+///                    steps, cells (int64), complete (int8, 0 or 1),
+///                    <name> (float64, NaN if it did not happen) for each of event_attributes()
 /// Not thread-safe: the serial HDF5 library must not be used from two threads at once.
 #pragma once
 
@@ -142,11 +143,34 @@ inline const std::vector<Column>& series_columns() {
       {"volume", &Series::volume, "m3", "volume in the channel"},
       {"released", &Series::released, "m3", "volume released through the upstream boundary"},
       {"outflow", &Series::outflow, "m3", "volume that left through the boundaries"},
-      {"u_max", &Series::u_max, "m s-1", "largest speed over wet cells"},
-      {"x_u_max", &Series::x_u_max, "m", "position of u_max"},
+      {"u_max", &Series::u_max, "m s-1", "largest speed over cells deeper than front_depth"},
+      {"x_u_max", &Series::x_u_max, "m", "position of u_max (downstream-most on ties)"},
       {"h_wall", &Series::h_wall, "m", "depth in the cell next to the downstream end"},
-      {"front", &Series::front, "m", "downslope-most wet point (0 when dry)"}};
+      {"front", &Series::front, "m", "downslope-most point deeper than front_depth (0 when dry)"},
+      {"u_mean", &Series::u_mean, "m s-1", "mean speed, total momentum over volume"},
+      {"shock", &Series::shock, "m", "granular jump position, x_u_max upstream of the jump (NaN: no jump)"},
+      {"shock_depth", &Series::shock_depth, "m", "steepest depth rise downstream of x_u_max (NaN: no jump)"},
+      {"shock_speed", &Series::shock_speed, "m s-1", "time derivative of shock (NaN where undefined)"},
+      {"support", &Series::support, "m", "distance from the downstream end to the shock (NaN: no jump)"},
+      {"deposited", &Series::deposited, "m3", "volume at rest"},
+      {"wall_force", &Series::wall_force, "N m-1", "force on the downstream wall per unit width (NaN: no wall)"},
+      {"wall_pressure", &Series::wall_pressure, "Pa", "mean pressure over the wall's wetted height (NaN: no wall)"}};
   return cols;
+}
+
+/// The events in file order (root attributes): name, member, units, long_name.
+struct EventAttribute {
+  const char* name;
+  double Events::*member;
+  const char* units;
+  const char* long_name;
+};
+inline const std::vector<EventAttribute>& event_attributes() {
+  static const std::vector<EventAttribute> attrs = {
+      {"impact_time", &Events::impact_time, "s", "first time the front reaches the downstream end"},
+      {"impact_velocity", &Events::impact_velocity, "m s-1", "mean velocity of the last 5% of the channel then"},
+      {"stop_time", &Events::stop_time, "s", "time from which on the gate is closed and u_mean < stop_speed"}};
+  return attrs;
 }
 
 inline void validate(const Result& r) {
@@ -201,6 +225,8 @@ inline void write_contents(hid_t file, const Result& r, const std::string& versi
   put_attr(file, "cells", H5T_STD_I64LE, H5T_NATIVE_LLONG, &cells);
   put_attr(file, "complete", H5T_STD_I8LE, H5T_NATIVE_SCHAR, &complete);
   put_attr(file, "message", r.message);
+  for (const auto& e : event_attributes())
+    put_attr(file, e.name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &(r.events.*e.member));
 }
 
 /// Why files cannot be created in the folder of `path`, or "" if they can.
@@ -254,6 +280,15 @@ inline long long get_int(hid_t obj, const char* name) {
   return v;
 }
 
+inline double get_double(hid_t obj, const char* name) {
+  Handle a = open_attr(obj, name);
+  Handle type(H5Aget_type(a), H5Tclose, "cannot read attribute type");
+  if (H5Tget_class(type) != H5T_FLOAT) throw std::runtime_error(std::string("attribute '") + name + "' is not a float");
+  double v = 0.0;
+  check(H5Aread(a, H5T_NATIVE_DOUBLE, &v), std::string("cannot read attribute '") + name + "'");
+  return v;
+}
+
 /// Read a numeric dataset of the given rank as float64; shape goes to dims.
 inline std::vector<double> get_dataset(hid_t loc, const std::string& path, const char* name, int rank,
                                        std::vector<hsize_t>& dims) {
@@ -301,6 +336,7 @@ inline Result read_contents(hid_t file) {
   r.message = get_string(file, "message");
   r.steps = get_int(file, "steps");
   r.complete = get_int(file, "complete") != 0;
+  for (const auto& e : event_attributes()) r.events.*e.member = get_double(file, e.name);
   return r;
 }
 

@@ -438,6 +438,7 @@ inline const std::vector<KeySpec>& specs() {
       times(),
       real(CHUTE_KEY(output, series_interval), ge(0)),
       real(CHUTE_KEY(output, front_depth), gt(0)),
+      real(CHUTE_KEY(output, stop_speed), gt(0)),
   };
   return table;
 }
