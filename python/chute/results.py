@@ -70,6 +70,9 @@ class Result:
 
     x (cells,) m, cell centres; time (snapshots,) s; h (snapshots, cells) m, bed-normal depth;
     u (snapshots, cells) m/s, depth-averaged velocity; series, a :class:`Series`;
+    materials, names of the materials released in sequence (``inflow.materials``, may be empty);
+    strata (snapshots, materials, cells) m, the top of each material's layer above the bed, in release
+    order (None without materials; paper sec. IV E, Fig. 8);
     impact_time (s), impact_velocity (m/s), stop_time (s), the events (floats, NaN if they did not
     happen; see ``chute.results.EVENTS``); steps, time steps taken; complete, False if the run
     stopped early (then message says why); scenario, the :class:`Scenario` that was run.
@@ -81,6 +84,8 @@ class Result:
         self.h = _frozen(data["h"])
         self.u = _frozen(data["u"])
         self.series = Series(data["series"])
+        self.materials = tuple(data.get("materials", ()))
+        self.strata = None if data.get("strata") is None else _frozen(data["strata"])
         for name in EVENTS:
             setattr(self, name, float(data[name]))
         self.steps = int(data["steps"])
@@ -90,6 +95,7 @@ class Result:
 
     def _data(self) -> dict:
         return {"x": self.x, "time": self.time, "h": self.h, "u": self.u, "series": dict(self.series),
+                "materials": list(self.materials), "strata": self.strata,
                 **{name: getattr(self, name) for name in EVENTS}, "steps": self.steps,
                 "complete": self.complete, "message": self.message, "scenario": self.scenario.toml}
 
@@ -144,6 +150,10 @@ class Result:
         data = {name: (("time", "x"), getattr(self, name), attrs(_VARIABLES[name])) for name in ("h", "u")}
         data.update({name: ("series_time", v, attrs(SERIES_COLUMNS[name]))
                      for name, v in self.series.items() if name != "time"})
+        if self.strata is not None:
+            coords["material"] = ("material", list(self.materials))
+            data["strata"] = (("time", "material", "x"), self.strata,
+                              {"units": "m", "long_name": "top of each material's layer above the bed"})
         return xr.Dataset(data, coords, attrs={"scenario": self.scenario.toml, "steps": self.steps,
                                                "complete": int(self.complete), "message": self.message,
                                                **{name: getattr(self, name) for name in EVENTS}})

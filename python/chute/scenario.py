@@ -20,7 +20,8 @@ __all__ = ["Scenario", "ScenarioError"]
 
 
 def toml_literal(value: Any, key: str = "value") -> str:
-    """``value`` as a TOML literal: bool, int, float (nan/inf pass through), str, or a (nested) sequence."""
+    """``value`` as a TOML literal: bool, int, float (nan/inf pass through), str, a (nested) sequence,
+    or a mapping (an inline table)."""
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, numbers.Integral):
@@ -33,6 +34,8 @@ def toml_literal(value: Any, key: str = "value") -> str:
         return toml_literal(value.tolist(), key)
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(toml_literal(v, key) for v in value) + "]"
+    if isinstance(value, Mapping):  # an inline table, e.g. a material {name = "grey", volume = 3.0}
+        return "{" + ", ".join(f"{_basic_string(str(k))} = {toml_literal(v, key)}" for k, v in value.items()) + "}"
     raise TypeError(f"{key}: cannot write a {type(value).__name__} as a TOML value")
 
 

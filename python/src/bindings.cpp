@@ -67,6 +67,12 @@ py::dict to_dict(const chute::Result& r) {
   d["h"] = to_numpy(r.h);
   d["u"] = to_numpy(r.u);
   d["series"] = series;
+  d["materials"] = r.materials;
+  d["strata"] = py::none();
+  if (!r.materials.empty()) {  // (time, material, x)
+    const py::ssize_t nt = py::ssize_t(r.time.size()), nm = py::ssize_t(r.materials.size()), nx = r.x.size();
+    d["strata"] = to_numpy(r.strata).attr("reshape")(nt, nm, nx);
+  }
   for (const auto& e : chute::h5detail::event_attributes()) d[e.name] = r.events.*e.member;
   d["steps"] = r.steps;
   d["complete"] = r.complete;
@@ -84,6 +90,12 @@ chute::Result from_dict(const py::dict& d) {
   const py::dict series = d["series"].cast<py::dict>();
   for (const auto& c : chute::h5detail::series_columns())
     r.series.*c.member = to_vector(series[c.name], std::string("series['") + c.name + "']");
+  if (d.contains("materials") && !d["strata"].is_none()) {
+    r.materials = d["materials"].cast<std::vector<std::string>>();
+    const Array top = py::cast<Array>(d["strata"]);
+    if (top.ndim() != 3) throw py::value_error("strata must be 3-D (time, material, x)");
+    r.strata = Eigen::Map<const RowMajor>(top.data(), top.shape(0) * top.shape(1), top.shape(2));
+  }
   for (const auto& e : chute::h5detail::event_attributes()) r.events.*e.member = d[e.name].cast<double>();
   r.steps = d["steps"].cast<long long>();
   r.complete = d["complete"].cast<bool>();

@@ -124,7 +124,7 @@ TEST(ScenarioToml, ToTomlWritesEveryKeyInSections) {
 
 TEST(ScenarioToml, Keys) {
   const auto keys = scenario_keys();
-  EXPECT_EQ(keys.size(), 34u);
+  EXPECT_EQ(keys.size(), 35u);
   EXPECT_EQ(keys.front(), "channel.length");
   EXPECT_EQ(keys.back(), "output.stop_speed");
   for (const char* key : {"physics.earth_pressure", "inflow.hydrograph", "numerics.limiter", "output.times"})

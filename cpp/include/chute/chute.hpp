@@ -6,6 +6,7 @@
 #include "chute/central_scheme.hpp"
 #include "chute/diagnostics.hpp"
 #include "chute/limiters.hpp"
+#include "chute/materials.hpp"
 #include "chute/result.hpp"
 #include "chute/savage_hutter.hpp"
 #include "chute/scenario.hpp"

@@ -29,6 +29,8 @@ struct Result {
   Eigen::ArrayXXd h;                // m, (snapshot, cell), bed-normal depth
   Eigen::ArrayXXd u;                // m/s, (snapshot, cell), depth-averaged velocity
   Series series;
+  std::vector<std::string> materials;  // names of the released materials, in release order (may be empty)
+  Eigen::ArrayXXd strata;           // m, (snapshot * materials + k, cell): top of layer k above the bed
   Events events;                    // impact and stop (diagnostics.hpp)
   long long steps = 0;              // time steps taken
   bool complete = false;            // false if the run stopped before t_end

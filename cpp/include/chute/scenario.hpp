@@ -55,11 +55,20 @@ struct HydrographPoint {
   double velocity;  // m/s
 };
 
+/// One of several materials released one after another through the gate (paper sec. IV E).
+struct MaterialRelease {
+  std::string name;
+  double volume;  // litres through the channel width
+
+  bool operator==(const MaterialRelease& o) const { return name == o.name && volume == o.volume; }
+};
+
 struct Inflow {
   double depth = 0.06;     // m, h_s
   double velocity = 0.37;  // m/s, u_s
   double volume = 15.0;    // litres through the channel width; the gate closes when it has entered
   std::vector<HydrographPoint> hydrograph;  // optional; if non-empty it replaces depth/velocity
+  std::vector<MaterialRelease> materials;   // optional; released in order, volumes summing to `volume`
 };
 
 enum class BoundaryKind { inflow, wall, outflow };

@@ -14,6 +14,7 @@
 #include "chute/central_scheme.hpp"
 #include "chute/diagnostics.hpp"
 #include "chute/limiters.hpp"
+#include "chute/materials.hpp"
 #include "chute/result.hpp"
 #include "chute/savage_hutter.hpp"
 #include "chute/scenario.hpp"
@@ -72,10 +73,12 @@ class Simulation {
   Simulation(const Scenario& s, State initial)
       : scenario_(s), physics_(SavageHutter::from(s)), state_(std::move(initial)), gate_(s.inflow, s.channel.width),
         gauge_{s.channel.width, s.output.front_depth, s.material.density, physics_.k_passive * physics_.g_normal,
-               s.boundary.downstream == BoundaryKind::wall} {}
+               s.boundary.downstream == BoundaryKind::wall},
+        tracers_(release_volumes(s), s.numerics.cells) {}
 
   /// Runs from t = 0 to output.t_end. The observer provides
-  ///   void snapshot(double t, const State&);   at t = 0 if requested, each output time and t_end
+  ///   void snapshot(double t, const State&, const MaterialTracers&);   at t = 0 if requested, each
+  ///                                            output time and t_end
   ///   void sample(const Sample&);              every output.series_interval (and at 0 and t_end)
   ///   bool proceed(double t, long long steps); after every step; false stops the run
   /// Returns true when t_end was reached.
@@ -94,8 +97,17 @@ class Simulation {
   long long steps() const { return steps_; }
   const SavageHutter& physics() const { return physics_; }
   const Events& events() const { return events_; }  // so far
+  const MaterialTracers& tracers() const { return tracers_; }
+  const std::vector<MaterialRelease>& materials() const { return scenario_.inflow.materials; }
 
  private:
+  /// m^2 per unit width of each material, in release order.
+  static std::vector<double> release_volumes(const Scenario& s) {
+    std::vector<double> out;
+    for (const auto& m : s.inflow.materials) out.push_back(m.volume * 1e-3 / s.channel.width);
+    return out;
+  }
+
   End end_for(BoundaryKind kind, double dt) const {
     switch (kind) {
       case BoundaryKind::inflow: return gate_.end_for_step(t_, dt);
@@ -132,7 +144,7 @@ class Simulation {
     std::vector<double> times = out.times;
     if (times.empty() || times.back() < out.t_end) times.push_back(out.t_end);
     std::size_t next = 0;
-    if (times[next] <= 0.0) observer.snapshot(t_, state_), ++next;
+    if (times[next] <= 0.0) observer.snapshot(t_, state_, tracers_), ++next;
     watch_impact();
     send_sample(observer);
     double next_sample = out.series_interval;
@@ -155,13 +167,14 @@ class Simulation {
       const End up = end_for(scenario_.boundary.upstream, dt);
       const End down = end_for(scenario_.boundary.downstream, dt);
       const EndTransfer moved = scheme.step(state_, dt, up, down);
+      if (tracers_.active()) tracers_.advance(scheme.interface_flux(), state_.depth(), gate_.released(), dx);
       if (up.type == End::Type::gate) gate_.add_released(moved.upstream);
       if (up.type == End::Type::outflow) outflow_ -= moved.upstream;
       if (down.type == End::Type::outflow) outflow_ -= moved.downstream;
       t_ = lands ? target : t_ + dt;
       ++steps_;
       watch_impact();
-      if (lands) observer.snapshot(t_, state_), ++next;
+      if (lands) observer.snapshot(t_, state_, tracers_), ++next;
       if (t_ >= next_sample || next == times.size()) {
         send_sample(observer);
         while (next_sample <= t_ && out.series_interval > 0.0) next_sample += out.series_interval;
@@ -181,6 +194,7 @@ class Simulation {
   SiloGate gate_;
   Gauge gauge_;
   Events events_;
+  MaterialTracers tracers_;  // inactive unless inflow.materials is given
   double t_ = 0.0;
   long long steps_ = 0;
   double outflow_ = 0.0;  // m^2 (per unit width) that left through outflow ends
@@ -191,10 +205,13 @@ struct Recorder {
   Result result;
   std::vector<Eigen::ArrayXd> h, u;
 
-  void snapshot(double t, const State& w) {
+  std::vector<Eigen::ArrayXXd> strata;
+
+  void snapshot(double t, const State& w, const MaterialTracers& tracers) {
     result.time.push_back(t);
     h.emplace_back(w.depth());
     u.emplace_back(w.velocity());
+    if (tracers.active()) strata.push_back(tracers.strata());
   }
   void sample(const Sample& s) {
     Series& r = result.series;
@@ -215,6 +232,10 @@ struct Recorder {
     result.h.resize(static_cast<Eigen::Index>(h.size()), n);
     result.u.resize(static_cast<Eigen::Index>(u.size()), n);
     for (std::size_t k = 0; k < h.size(); ++k) result.h.row(k) = h[k].transpose(), result.u.row(k) = u[k].transpose();
+    for (const auto& m : sim.materials()) result.materials.push_back(m.name);
+    const auto layers = static_cast<Eigen::Index>(result.materials.size());
+    result.strata.resize(static_cast<Eigen::Index>(strata.size()) * layers, n);
+    for (std::size_t k = 0; k < strata.size(); ++k) result.strata.middleRows(Eigen::Index(k) * layers, layers) = strata[k];
     result.series.shock_speed = rate(result.series.time, result.series.shock);
     result.events = sim.events();
     result.steps = sim.steps();

@@ -177,6 +177,9 @@ inline void validate(const Result& r) {
   const auto nt = Eigen::Index(r.time.size()), nx = r.x.size();
   if (r.h.rows() != nt || r.h.cols() != nx || r.u.rows() != nt || r.u.cols() != nx)
     throw std::runtime_error("h and u must be (snapshots, cells)");
+  const auto layers = Eigen::Index(r.materials.size());
+  if (layers > 0 && (r.strata.rows() != nt * layers || r.strata.cols() != nx))
+    throw std::runtime_error("strata must be (snapshots * materials, cells)");
   for (const auto& c : series_columns())
     if ((r.series.*c.member).size() != r.series.size())
       throw std::runtime_error(std::string("series '") + c.name + "' has the wrong length");
@@ -190,6 +193,27 @@ inline Handle ordered(hid_t cls) {
   check(H5Pset_link_creation_order(p, order), "cannot set link creation order");
   check(H5Pset_attr_creation_order(p, order), "cannot set attribute creation order");
   return p;
+}
+
+/// Materials released in sequence: `material` (names, a dimension scale) and `strata` (time,
+/// material, x), the top of each layer above the bed in release order (materials.hpp).
+inline void write_strata(hid_t file, const Result& r, hid_t time_scale, hid_t x_scale) {
+  const hsize_t nt = r.time.size(), nm = r.materials.size(), nx = hsize_t(r.x.size());
+  std::vector<const char*> names;
+  for (const auto& m : r.materials) names.push_back(m.c_str());
+  const std::string what = "cannot write dataset 'material'";
+  const Handle type = utf8_string_type();
+  Handle space(H5Screate_simple(1, &nm, nullptr), H5Sclose, what);
+  Handle m(H5Dcreate2(file, "material", type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose, what);
+  check(H5Dwrite(m, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, names.data()), what);
+  put_attr(m, "long_name", std::string("released material, in release order"));
+  check(H5DSset_scale(m, "material"), "cannot make 'material' a dimension scale");
+  using RowMajor = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const RowMajor top = r.strata;
+  Handle d = put_dataset(file, "strata", {nt, nm, nx}, top.data(), "m", "top of each material's layer above the bed");
+  check(H5DSattach_scale(d, time_scale, 0), "cannot attach 'time' to strata");
+  check(H5DSattach_scale(d, m, 1), "cannot attach 'material' to strata");
+  check(H5DSattach_scale(d, x_scale, 2), "cannot attach 'x' to strata");
 }
 
 inline void write_contents(hid_t file, const Result& r, const std::string& version) {
@@ -207,6 +231,8 @@ inline void write_contents(hid_t file, const Result& r, const std::string& versi
     check(H5DSattach_scale(d, t, 0), "cannot attach 'time' to " + std::string(name));
     check(H5DSattach_scale(d, x, 1), "cannot attach 'x' to " + std::string(name));
   }
+
+  if (!r.materials.empty()) write_strata(file, r, t, x);
 
   Handle g(H5Gcreate2(file, "series", H5P_DEFAULT, ordered(H5P_GROUP_CREATE), H5P_DEFAULT),
            H5Gclose, "cannot create group 'series'");
@@ -310,6 +336,26 @@ inline std::vector<double> get_dataset(hid_t loc, const std::string& path, const
   return v;
 }
 
+inline void read_strata(hid_t file, Result& r) {
+  const std::string what = "cannot read dataset 'material'";
+  Handle m(H5Dopen2(file, "material", H5P_DEFAULT), H5Dclose, what);
+  Handle space(H5Dget_space(m), H5Sclose, what);
+  Handle ftype(H5Dget_type(m), H5Tclose, what);
+  if (H5Tget_class(ftype) != H5T_STRING || !H5Tis_variable_str(ftype) || H5Sget_simple_extent_ndims(space) != 1)
+    throw std::runtime_error("dataset 'material' is not a list of names");
+  std::vector<char*> names(std::size_t(H5Sget_simple_extent_npoints(space)));
+  const Handle type = utf8_string_type();
+  if (!names.empty()) check(H5Dread(m, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, names.data()), what);
+  for (char* n : names) r.materials.emplace_back(n ? n : "");
+  H5Dvlen_reclaim(type, space, H5P_DEFAULT, names.data());
+  std::vector<hsize_t> dims;
+  const std::vector<double> top = get_dataset(file, "strata", "strata", 3, dims);
+  if (dims != std::vector<hsize_t>{r.time.size(), r.materials.size(), hsize_t(r.x.size())})
+    throw std::runtime_error("strata must have shape (time, material, x)");
+  using RowMajor = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  r.strata = Eigen::Map<const RowMajor>(top.data(), Eigen::Index(dims[0] * dims[1]), Eigen::Index(dims[2]));
+}
+
 inline Result read_contents(hid_t file) {
   using RowMajor = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   Result r;
@@ -323,6 +369,8 @@ inline Result read_contents(hid_t file) {
   const auto nt = Eigen::Index(dt[0]), nx = Eigen::Index(dx[0]);
   r.h = Eigen::Map<const RowMajor>(h.data(), nt, nx);
   r.u = Eigen::Map<const RowMajor>(u.data(), nt, nx);
+
+  if (H5Lexists(file, "material", H5P_DEFAULT) > 0) read_strata(file, r);
 
   if (H5Lexists(file, "series", H5P_DEFAULT) <= 0) throw std::runtime_error("missing group 'series'");
   Handle g(H5Gopen2(file, "series", H5P_DEFAULT), H5Gclose, "cannot open group 'series'");

@@ -373,6 +373,47 @@ inline KeySpec hydrograph() {
           }};
 }
 
+inline KeySpec materials() {
+  const std::string key = "inflow.materials", row_type = "a table {name = \"...\", volume = litres}";
+  return {"inflow", "materials",
+          [=](Scenario& s, const toml::node& n, const std::string& where) {
+            if (!n.is_array()) wrong_type(where, key, "an array of tables {name, volume}", n);
+            s.inflow.materials.clear();
+            for (const auto& row : *n.as_array()) {
+              const std::string item = key + "[" + std::to_string(s.inflow.materials.size()) + "]";
+              const auto* t = row.as_table();
+              const bool keys_ok = t && t->size() == 2 && (*t)["name"].is_string() && (*t)["volume"].is_number();
+              if (!keys_ok) wrong_type(where, item, row_type, row);
+              s.inflow.materials.push_back(
+                  {(*t)["name"].value_or(std::string()), read_number(*(*t)["volume"].node(), where, item + ".volume")});
+            }
+          },
+          [](const Scenario& s) {
+            std::string out;
+            for (const auto& m : s.inflow.materials)
+              out += "  {name = " + toml_string(m.name) + ", volume = " + toml_float(m.volume) + "},\n";
+            return out.empty() ? std::string("[]") : "[\n" + out + "]";
+          },
+          [=](const Scenario& s, const std::string& where) {
+            const auto& rows = s.inflow.materials;
+            double total = 0.0;
+            for (std::size_t i = 0; i < rows.size(); ++i) {
+              const std::string item = key + "[" + std::to_string(i) + "]";
+              if (!(std::isfinite(rows[i].volume) && rows[i].volume > 0))
+                fail(where, item + ".volume = " + number(rows[i].volume) + " is out of range: allowed volume > 0 (litres)");
+              if (rows[i].name.empty()) fail(where, item + ".name is empty: allowed a non-empty, unique name");
+              for (std::size_t j = 0; j < i; ++j)
+                if (rows[j].name == rows[i].name)
+                  fail(where, item + ".name = " + toml_string(rows[i].name) + " is used twice: allowed unique names");
+              total += rows[i].volume;
+            }
+            if (!rows.empty() && std::abs(total - s.inflow.volume) > 1e-9 * s.inflow.volume)
+              fail(where, "inflow.materials add up to " + number(total) + " l but inflow.volume = " +
+                              number(s.inflow.volume) + " l: allowed volumes that sum to inflow.volume (omit "
+                              "inflow.volume to take the sum)");
+          }};
+}
+
 inline KeySpec times() {
   const std::string key = "output.times";
   const auto item = [key](std::size_t i) { return key + "[" + std::to_string(i) + "]"; };
@@ -428,6 +469,7 @@ inline const std::vector<KeySpec>& specs() {
       real(CHUTE_KEY(inflow, velocity), ge(0)),
       real(CHUTE_KEY(inflow, volume), ge(0)),
       hydrograph(),
+      materials(),
       choice(CHUTE_KEY(boundary, upstream), "an upstream boundary"),
       choice(CHUTE_KEY(boundary, downstream), "a downstream boundary", {"wall", "outflow"}),
       cells(),
@@ -586,6 +628,10 @@ inline Scenario parse_scenario(std::string_view toml_text, std::string_view sour
   Scenario s;
   for (const auto& spec : specs())
     if (const toml::node* n = root[spec.section][spec.name].node()) spec.read(s, *n, origin(spec.key()));
+  if (root["inflow"]["materials"] && !root["inflow"]["volume"]) {  // the gate releases every material
+    s.inflow.volume = 0.0;
+    for (const auto& m : s.inflow.materials) s.inflow.volume += m.volume;
+  }
   if (!root["output"]["times"]) {
     s.output.times = paper_panel_times(s.output.t_end);
     if (s.output.times.empty()) s.output.times = {s.output.t_end};
