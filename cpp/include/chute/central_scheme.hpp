@@ -63,16 +63,19 @@ class CentralScheme {
  private:
   // Padded indices: cell i; staggered cell k spans the centres of cells k and k+1 (x_{k+1/2}).
 
-  /// Static friction (Coulomb at rest): the control volume [x_k, x_k+1] between two cells at rest is
-  /// held when |g sin(zeta) - K_pass g cos(zeta) (h_k+1 - h_k)/dx| <= g cos(zeta) tan(delta). Through a
-  /// held interface no mass moves, and a cell whose two interfaces are held stays exactly at rest:
-  /// this keeps a deposit free of the scheme's numerical diffusion. A wall holds what it pushes into;
-  /// two dry neighbours exchange nothing.
+  /// Static friction (Coulomb at rest): at rest the earth pressure coefficient may take any value
+  /// between K_act and K_pass, as the friction force any value within its bound. The control volume
+  /// [x_k, x_k+1] between two cells at rest is held when, for some K in [K_act, K_pass],
+  /// |g sin(zeta) - K g cos(zeta) (h_k+1 - h_k)/dx| <= g cos(zeta) tan(delta). Through a held
+  /// interface no mass moves, and a cell whose two interfaces are held stays exactly at rest: this
+  /// keeps a deposit free of the scheme's numerical diffusion. A wall holds what it pushes into; two
+  /// dry neighbours exchange nothing.
   void find_held(const State& w, const End& upstream, const End& downstream) {
     const double* __restrict h = w.h.data();
     const double* __restrict m = w.m.data();
     double* __restrict held = held_.data();
-    const double gradient = sh_.k_passive * sh_.g_normal / w.dx, along = sh_.g_along, bound = sh_.friction;
+    const double act = sh_.k_active * sh_.g_normal / w.dx, pass = sh_.k_passive * sh_.g_normal / w.dx;
+    const double along = sh_.g_along, bound = sh_.friction;
     const double h_dry = sh_.h_dry;
     const int first = State::ghosts - 1, end = State::ghosts + n_;
 #pragma omp simd
@@ -80,7 +83,10 @@ class CentralScheme {
       // bitwise & and | (no short-circuit) keep the loop branch-free
       const bool rest = (m[k] == 0.0) & (m[k + 1] == 0.0);
       const bool dry = (h[k] <= h_dry) & (h[k + 1] <= h_dry);  // no material to move
-      held[k] = rest & (dry | (std::abs(along - gradient * (h[k + 1] - h[k])) <= bound)) ? 1.0 : 0.0;
+      // the driving force per unit mass over K in [K_act, K_pass] spans [lo, hi]; held if it meets the bound
+      const double dh = h[k + 1] - h[k];
+      const double lo = along - std::max(act * dh, pass * dh), hi = along - std::min(act * dh, pass * dh);
+      held[k] = rest & (dry | ((lo <= bound) & (hi >= -bound))) ? 1.0 : 0.0;
     }
     const auto wall = [&](const End& e, int k, double into) {
       if (e.type == End::Type::gate) held[k] = 0.0;
@@ -273,8 +279,9 @@ class CentralScheme {
   }
 
   /// Replaces the mass flux through an end by its exact value: zero for a wall, the gate's delivery
-  /// q dt for an open gate (with the gate's momentum flux q u_s + beta h_s^2 / 2 in place of the
-  /// scheme's), the scheme's own for outflow.
+  /// q dt for an open gate, the scheme's own for outflow. The gate's momentum flux q u_s + beta h^2/2
+  /// replaces the scheme's, with h the larger of the opening h_s and the depth against the gate:
+  /// when the flow backs up above the opening, the silo's front plate takes its pressure like a wall.
   void impose_end(const State& w, const End& end, int k, double dt, double lambda) {
     switch (end.type) {
       case End::Type::wall: phi_[k] = 0.0; break;
@@ -282,7 +289,8 @@ class CentralScheme {
       case End::Type::gate: {
         const double beta = (w.u[k + 1] - w.u[k] > sh_.active_strain * w.dx ? beta_active_ : beta_passive_);
         const double q = end.depth * end.velocity;
-        const double gate_momentum = end.share * lambda * (q * end.velocity + 0.5 * beta * end.depth * end.depth);
+        const double h_gate = std::max(end.depth, w.h[k + 1]);
+        const double gate_momentum = lambda * (end.share * q * end.velocity + 0.5 * beta * h_gate * h_gate);
         m_new_[k + 1] += gate_momentum - interface_momentum_flux(w, k, dt, lambda);
         phi_[k] = end.share * lambda * q;
         break;
