@@ -1,7 +1,9 @@
 """The ``chute`` command:
 
     chute run SCENARIO.toml -o OUT.h5 [--set key=value ...] [-q]
-    chute plot OUT.h5 -o FIG.png [--times T ...] [--window 1.0] [--exaggeration 1.0]
+    chute plot OUT.h5 -o FIG.png [--times T ...] [--view bed|inclined] [--window 1.0] [--exaggeration 1.0]
+    chute animate OUT.h5 -o FILM.gif [--fps 5] [--view bed|inclined] [--window 1.0] [--exaggeration 1.0]
+    chute study [NAME ...] -o DIR [--fast] [--workers N] [--results]   (chute study --list: the studies)
 
 Exit status: 0 success, 1 the run or the output failed, 2 the command line or the scenario is wrong.
 """
@@ -9,6 +11,7 @@ Exit status: 0 success, 1 the run or the output failed, 2 the command line or th
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 
@@ -35,12 +38,91 @@ def _run(args) -> int:
     return 0
 
 
+def _look(args) -> dict:
+    return dict(view=args.view, window=args.window or None, exaggeration=args.exaggeration)
+
+
 def _plot(args) -> int:
     from . import plot
 
-    fig = plot.panels(load(args.result), args.times, window=args.window, exaggeration=args.exaggeration)
+    fig = plot.panels(load(args.result), args.times, **_look(args))
     fig.savefig(args.output, dpi=args.dpi)
     return 0
+
+
+def _animate(args) -> int:
+    from . import plot
+
+    try:
+        plot.animate(load(args.result), args.output, fps=args.fps, dpi=args.dpi, **_look(args))
+    except RuntimeError as e:  # no ffmpeg for MP4
+        print(f"chute: {e}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _study(args) -> int:
+    from . import studies
+
+    if args.list:
+        for s in studies.STUDIES.values():
+            state = "" if s.available else f"  [needs {', '.join(s.requires)}]"
+            print(f"{s.name:15s} {s.figure_name:13s} {', '.join(s.variants)}{state}")
+        return 0
+    if args.output is None:
+        print("chute: study: -o/--output DIR is required", file=sys.stderr)
+        return 2
+    unknown = [n for n in args.names if n not in studies.STUDIES]
+    if unknown:
+        print(f"chute: no study {', '.join(unknown)}; have {', '.join(studies.STUDIES)}", file=sys.stderr)
+        return 2
+    os.makedirs(args.output, exist_ok=True)
+    status = 0
+    for name in args.names or list(studies.STUDIES):
+        study = studies.STUDIES[name]
+        if not study.available:
+            print(f"chute: skipping {name}: needs the scenario key(s) {', '.join(study.requires)}", file=sys.stderr)
+            continue
+        start = time.perf_counter()
+        results = studies.run_study(name, fast=args.fast, workers=args.workers)
+        if args.results:
+            for variant, result in results.items():
+                result.save(os.path.join(args.output, f"{name}_{_file_name(variant)}.h5"))
+        path = os.path.join(args.output, f"{name}.png")
+        try:
+            study.figure(results).savefig(path, dpi=args.dpi)
+        except KeyError as e:  # a series column this build lacks
+            print(f"chute: {name}: {e.args[0]}", file=sys.stderr)
+            status = 1
+            continue
+        print(f"{name} ({study.figure_name}): {len(results)} variants in {time.perf_counter() - start:.1f} s -> {path}",
+              file=sys.stderr)
+    return status
+
+
+def _paper(args) -> int:
+    from . import paper
+
+    start = time.perf_counter()
+    checks = paper.run_paper(args.out, fast=args.fast, workers=args.workers,
+                             progress=lambda message: print(message, file=sys.stderr))
+    for c in checks:
+        print(f"{'PASS' if c.passed else 'FAIL'}  {c.claim} ({c.where}): {c.measured}")
+    print(f"{sum(c.passed for c in checks)} of {len(checks)} claims pass; {time.perf_counter() - start:.0f} s; "
+          f"figures and summary.md, summary.json in {args.out}", file=sys.stderr)
+    return 0
+
+
+def _file_name(variant: str) -> str:
+    return "".join(c if c.isalnum() or c in "=.-" else "_" for c in variant)
+
+
+def _add_look(p) -> None:
+    p.add_argument("--view", choices=("bed", "inclined"), default="bed",
+                   help="bed: the bed drawn horizontal (the paper's figures); inclined: true geometry")
+    p.add_argument("--window", type=float, default=1.0,
+                   help="m, the last WINDOW metres of the channel, 0 for all of it (default 1)")
+    p.add_argument("--exaggeration", type=float, default=1.0, help="vertical exaggeration of the depth (default 1)")
 
 
 def parser() -> argparse.ArgumentParser:
@@ -60,10 +142,33 @@ def parser() -> argparse.ArgumentParser:
     f.add_argument("result", help="result file (HDF5) from chute run or chute_sim run")
     f.add_argument("-o", "--output", required=True, help="image file (PNG, PDF, SVG, ...)")
     f.add_argument("--times", type=float, nargs="+", metavar="T", help="s, snapshot times (default: all)")
-    f.add_argument("--window", type=float, default=1.0, help="m, the last WINDOW metres of the channel (default 1)")
-    f.add_argument("--exaggeration", type=float, default=1.0, help="vertical exaggeration of the depth (default 1)")
+    _add_look(f)
     f.add_argument("--dpi", type=float, default=150.0, help="resolution of raster images (default 150)")
     f.set_defaults(func=_plot)
+
+    a = sub.add_parser("animate", help="write the snapshots of a result as an animation (GIF; MP4 with ffmpeg)")
+    a.add_argument("result", help="result file (HDF5) from chute run or chute_sim run")
+    a.add_argument("-o", "--output", required=True, help="animation file: .gif (Pillow) or .mp4 (ffmpeg)")
+    a.add_argument("--fps", type=float, default=5.0, help="frames (snapshots) per second (default 5)")
+    _add_look(a)
+    a.add_argument("--dpi", type=float, default=100.0, help="resolution of the frames (default 100)")
+    a.set_defaults(func=_animate)
+
+    s = sub.add_parser("study", help="run studies of the paper (Figs. 3-11) and draw their figures")
+    s.add_argument("names", nargs="*", metavar="NAME", help="studies to run (default: all); see --list")
+    s.add_argument("-o", "--output", metavar="DIR", help="folder for NAME.png (and with --results NAME_VARIANT.h5)")
+    s.add_argument("--list", action="store_true", help="list the studies and their variants")
+    s.add_argument("--fast", action="store_true", help="coarse grid (numerics.cells = 400): seconds instead of a minute")
+    s.add_argument("--workers", type=int, help="parallel processes (default: the CPU count)")
+    s.add_argument("--results", action="store_true", help="also write each variant's result (HDF5)")
+    s.add_argument("--dpi", type=float, default=120.0, help="resolution of the figures (default 120)")
+    s.set_defaults(func=_study)
+
+    q = sub.add_parser("paper", help="run every study of the paper, draw its figures and check its claims")
+    q.add_argument("--out", default="paper", metavar="DIR", help="folder for the figures and summary.md/json (default paper)")
+    q.add_argument("--fast", action="store_true", help="coarse grids (numerics.cells = 400)")
+    q.add_argument("--workers", type=int, help="parallel processes (default: the CPU count)")
+    q.set_defaults(func=_paper)
     return p
 
 

@@ -6,6 +6,7 @@ import sys
 import numpy as np
 import pytest
 from matplotlib.image import imread
+from PIL import Image
 
 import chute
 from conftest import COARSE, installed_program
@@ -83,3 +84,32 @@ def test_chute_plot_writes_a_png(coarse_result, tmp_path):
 def test_version():
     done = call(command("chute -m") + ["--version"])
     assert done.returncode == 0 and done.stdout.strip() == f"chute {chute.__version__}"
+
+
+def test_chute_plot_inclined_and_animate(coarse_result, tmp_path):
+    result, figure, film = tmp_path / "coarse.h5", tmp_path / "inclined.png", tmp_path / "flow.gif"
+    coarse_result.save(result)
+    done = call(command("chute -m") + ["plot", str(result), "-o", str(figure), "--view", "inclined", "--window", "0",
+                                       "--exaggeration", "2", "--times", "1.0", "2.0", "--dpi", "60"])
+    assert done.returncode == 0, done.stderr
+    image = imread(figure)
+    assert ((image[..., 0] > 0.8) & (image[..., 1] < 0.3) & (image[..., 2] < 0.3)).sum() > 100
+    done = call(command("chute -m") + ["animate", str(result), "-o", str(film), "--fps", "4", "--dpi", "40"])
+    assert done.returncode == 0, done.stderr
+    with Image.open(film) as gif:
+        assert gif.n_frames == coarse_result.time.size > 1
+    done = call(command("chute -m") + ["animate", str(result), "-o", str(tmp_path / "flow.avi")])
+    assert done.returncode == 1 and "chute: animate writes .gif or .mp4" in done.stderr
+
+
+def test_chute_study(tmp_path):
+    done = call(command("chute -m") + ["study", "--list"])
+    assert done.returncode == 0 and "zeta=15, zeta=25, zeta=30, zeta=35, zeta=50" in done.stdout
+    out = tmp_path / "studies"
+    done = call(command("chute -m") + ["study", "fig09", "--fast", "--results", "-o", str(out)])
+    assert done.returncode == 0, done.stderr
+    assert sorted(p.name for p in out.iterdir()) == ["fig09.png", "fig09_benchmark.h5"]
+    assert chute.load(out / "fig09_benchmark.h5").x.size == 400
+    assert imread(out / "fig09.png").shape[0] > 1000  # 22 panels
+    done = call(command("chute -m") + ["study", "fig99", "-o", str(out)])
+    assert done.returncode == 2 and "no study fig99" in done.stderr

@@ -1,18 +1,27 @@
 """chute.plot on the Agg backend: the figures' structure, and the pixels of a saved PNG."""
 
+import shutil
+
 import numpy as np
 import pytest
 from matplotlib.figure import Figure
 from matplotlib.image import imread
+from PIL import Image
 
 import chute
 
 
-def colours(path):
+def masks(path):
+    """The red (free surface) and grey (mass) pixels of a PNG, as boolean images."""
     image = imread(path)[..., :3]
     r, g, b = image[..., 0], image[..., 1], image[..., 2]
     red = (r > 0.8) & (g < 0.3) & (b < 0.3)
     grey = (np.abs(r - g) < 0.02) & (np.abs(g - b) < 0.02) & (r > 0.5) & (r < 0.7)
+    return red, grey
+
+
+def colours(path):
+    red, grey = masks(path)
     return red.sum(), grey.sum()
 
 
@@ -20,7 +29,8 @@ def test_panels_one_axis_per_time(coarse_result, tmp_path):
     fig = chute.plot.panels(coarse_result, times=[1.0, 2.0, 3.0])
     assert isinstance(fig, Figure) and len(fig.axes) == 3
     labels = [[t.get_text() for t in ax.texts] for ax in fig.axes]
-    assert labels == [["t = 1.00 s"], ["t = 2.06 s"], ["t = 3.00 s"]]  # the nearest snapshots
+    # the nearest snapshots; the paper's panel number where the time is one of its panels
+    assert labels == [["2", "t = 1.00 s"], ["6", "t = 2.06 s"], ["t = 3.00 s"]]
     assert all(ax.get_xlim() == (1.0, 2.0) for ax in fig.axes)  # the last metre before the wall
     path = tmp_path / "panels.png"
     fig.savefig(path, dpi=80)
@@ -56,3 +66,116 @@ def test_series_figure(coarse_result):
     np.testing.assert_array_equal(fig.axes[2].lines[0].get_xdata(), coarse_result.series.time)
     with pytest.raises(KeyError, match="no series 'speed'"):
         chute.plot.series(coarse_result, ["speed"])
+
+
+def test_paper_panel_numbers():
+    assert chute.plot.paper_time(2) == 1.0 and chute.plot.paper_time(15) == pytest.approx(4.4515)
+    assert [chute.plot.paper_panel(t) for t in (0.7345, 1.0, 1.531, 2.593, 6.31)] == [1, 2, 4, 8, 22]
+    assert chute.plot.paper_panel(3.0) is None and chute.plot.paper_panel(0.2) is None
+
+
+def lowest_grey_rows(path, ax):
+    """Image row (counted downwards) of the lowest grey pixel inside ax, in the left and right fifths of the mass."""
+    grey = masks(path)[1]
+    box = ax.get_window_extent()  # pixels from the bottom left; the figure was saved at its own dpi
+    top, bottom = grey.shape[0] - int(box.y1) + 3, grey.shape[0] - int(box.y0) - 3
+    grey = grey[top:bottom, int(box.x0) + 3:int(box.x1) - 3]  # inside the axes: no tick labels
+    columns = np.flatnonzero(grey.any(axis=0))
+    fifth = max(1, columns.size // 5)
+    low = [max(np.flatnonzero(grey[:, c])[-1] for c in part) for part in (columns[:fifth], columns[-fifth:])]
+    return low
+
+
+def test_inclined_view_tilts_the_bed(coarse_result, tmp_path):
+    for view in ("bed", "inclined"):
+        path = tmp_path / f"{view}.png"
+        fig = chute.plot.panels(coarse_result, times=[3.0], view=view)
+        for text in list(fig.axes[0].texts):  # antialiased labels have grey pixels too
+            text.remove()
+        fig.set_dpi(80)
+        fig.savefig(path, dpi=80)
+        red, grey = colours(path)
+        assert red > 100 and grey > 2000, view
+        left, right = lowest_grey_rows(path, fig.axes[0])
+        if view == "bed":
+            assert abs(left - right) <= 2  # the bed is horizontal
+        else:
+            assert right - left > 20  # the bed falls towards the wall (at 50 deg)
+    ax = fig.axes[0]
+    assert ax.get_aspect() == 1.0  # true geometry
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    assert x1 - x0 == pytest.approx(np.cos(np.radians(50)) + 1.1 * coarse_result.h[-1].max() * np.sin(np.radians(50)),
+                                    rel=0.05)
+    with pytest.raises(ValueError, match="view must be one of bed, inclined"):
+        chute.plot.panels(coarse_result, [1.0], view="side")
+
+
+@pytest.fixture(scope="module")
+def variants(coarse, coarse_result):
+    return {"minmod": coarse_result, "superbee": chute.run(coarse.with_values({"numerics.limiter": "superbee"}))}
+
+
+def test_compare_has_rows_of_times_and_columns_of_variants(variants, tmp_path):
+    fig = chute.plot.compare(variants, [1.0, 2.0, 3.0])
+    assert len(fig.axes) == 6
+    assert [ax.get_title() for ax in fig.axes[:2]] == ["minmod", "superbee"]
+    assert fig.axes[0].get_ylim() == fig.axes[5].get_ylim()  # one depth scale
+    superbee = variants["superbee"]
+    shown = superbee.x > 1.0 - 0.01  # the last metre (and the cell straddling its edge)
+    np.testing.assert_array_equal(fig.axes[1].lines[0].get_ydata(), superbee.h[superbee.snapshot(1.0)][shown])
+    fig.savefig(tmp_path / "compare.png", dpi=60)
+    steep = {"50 deg": variants["minmod"], "35 deg": chute.run(variants["minmod"].scenario.with_values({"channel.slope": 35.0}))}
+    inclined = chute.plot.compare(steep, [2.0], view="inclined", exaggeration=2.0)
+    assert len(inclined.axes) == 2
+    bed = [ax.lines[-1].get_xydata() for ax in inclined.axes]  # the bed line, drawn last, from start to wall
+    slopes = [np.degrees(np.arctan2(-(b[1, 1] - b[0, 1]), b[1, 0] - b[0, 0])) for b in bed]
+    assert slopes == pytest.approx([50.0, 35.0])  # each variant on its own slope
+    overlay = chute.plot.compare(variants, [1.0, 3.0], overlay=True)
+    assert len(overlay.axes) == 2 and all(len(ax.lines) >= 2 for ax in overlay.axes)
+    assert [t.get_text() for t in overlay.axes[0].get_legend().get_texts()] == ["minmod", "superbee"]
+
+
+def test_fig11_plots_read_the_series(coarse_result):
+    if "shock" not in coarse_result.series:
+        pytest.skip("this build has no shock diagnostics")
+    fig = chute.plot.shock_position(coarse_result)
+    t, shock = coarse_result.series.time, coarse_result.series.shock
+    np.testing.assert_array_equal(fig.axes[0].lines[0].get_ydata(), shock[np.isfinite(shock)])
+    assert np.isfinite(shock).sum() > 10 and shock[np.isfinite(shock)].max() <= 2.0
+    fig = chute.plot.u_max_vs_distance(coarse_result)
+    x = fig.axes[0].lines[0].get_xdata()
+    assert 0 < x.size < t.size and x.min() > 1.0  # after impact only: the velocity in front of the shock
+    assert chute.plot.u_max_vs_distance(coarse_result, whole=True).axes[0].lines[0].get_xdata().size == t.size
+    fig = chute.plot.wall_force(coarse_result)
+    np.testing.assert_array_equal(fig.axes[0].lines[0].get_ydata(), coarse_result.series.wall_force)
+
+
+def test_fig11_plots_name_a_missing_column(coarse_result):
+    data = coarse_result._data()
+    data["series"] = {k: v for k, v in data["series"].items() if k not in ("shock", "wall_force")}
+    old = chute.Result(data, coarse_result.scenario)
+    with pytest.raises(KeyError, match="shock_position needs the series column.*'shock'"):
+        chute.plot.shock_position(old)
+    with pytest.raises(KeyError, match="'wall_force'"):
+        chute.plot.wall_force(old)
+
+
+def test_animate_writes_a_gif(coarse_result, tmp_path, monkeypatch):
+    path = tmp_path / "flow.gif"
+    assert chute.plot.animate(coarse_result, path, fps=4, dpi=40) == str(path)
+    with Image.open(path) as gif:
+        assert gif.n_frames == coarse_result.time.size > 1
+        gif.seek(0)
+        first = np.asarray(gif.convert("RGB"))
+        gif.seek(gif.n_frames - 1)
+        last = np.asarray(gif.convert("RGB"))
+    assert not np.array_equal(first, last)  # the frames follow the flow
+    path = tmp_path / "inclined.gif"
+    chute.plot.animate(coarse_result, path, view="inclined", times=[1.0, 2.0], dpi=40)
+    with Image.open(path) as gif:
+        assert gif.n_frames == 2
+    with pytest.raises(ValueError, match=".gif or .mp4"):
+        chute.plot.animate(coarse_result, tmp_path / "flow.avi")
+    monkeypatch.setattr(shutil, "which", lambda name: None)
+    with pytest.raises(RuntimeError, match="ffmpeg"):
+        chute.plot.animate(coarse_result, tmp_path / "flow.mp4")

@@ -1,0 +1,180 @@
+"""The studies of Pudasaini & Kroener (2008), Figs. 3-11, as a registry of scenario variants.
+
+A study is a base scenario (the paper's benchmark, chute's defaults; or a scenario file) plus ``base``
+overrides shared by every variant, and named variants, each a dict of dotted-key overrides exactly as
+for :meth:`Scenario.with_values`. It also says which snapshots the paper shows (``times``, s; the
+paper's panel k is at 1.00 + (k - 2) * 0.2655 s) and how to draw it (``kind``, ``view``, ``window``,
+``exaggeration``)::
+
+    import chute.studies as st
+    st.STUDIES["fig06_phi"].scenarios(fast=True)      # {"phi=30": Scenario, ...}
+    results = st.run_study("fig06_phi", fast=True)    # variants run in parallel processes
+    st.STUDIES["fig06_phi"].figure(results).savefig("fig06_phi.png")
+
+The scenario files under ``scenarios/`` stay plain scenarios (the C++ reader accepts no extra tables).
+
+Cost: one benchmark variant takes ~1.4 s at 2000 cells (10 s simulated; ~2 s for the 14 s of Fig. 7)
+and ~0.05 s at 400 cells (``fast=True``). A whole study takes ~5-9 s full and under a second fast with
+2 workers (then mostly process start-up). ``chute study --list`` prints the registry, ``chute study NAME
+-o DIR [--fast]`` writes DIR/NAME.png.
+
+Known solver issue (at the time of writing): the low-slope variants blow up at the silo gate once the flow
+backs up to it (h at x = 0 above h_s, u far negative, millions of tiny steps, the run still "complete"):
+fig04 zeta=15 (at ~2.1 s); fig05 all four (zeta=15 s!=0 at ~2.1 s, the others at ~4.8-5.1 s). They keep the paper's
+values here; expect minutes of run time and nonsense until the gate condition is fixed.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import multiprocessing
+import os
+from dataclasses import dataclass, field
+from typing import Any, Mapping
+
+from . import _core, plot
+from .results import Result
+from .run import run
+from .scenario import Scenario
+
+__all__ = ["Study", "STUDIES", "StudyUnavailable", "run_study", "panel_times", "FAST_CELLS", "PAPER_PANELS"]
+
+FAST_CELLS = 400  # numerics.cells with fast=True (default 2000)
+PAPER_PANELS = (2, 4, 6, 8, 11, 15, 20, 22)  # panels shown for the comparison studies (the text names 2, 4, 8, 15, 20, 22)
+
+
+class StudyUnavailable(RuntimeError):
+    """The study needs scenario keys this build of chute does not know yet."""
+
+
+def panel_times(*panels: int) -> tuple[float, ...]:
+    """s, the paper's times of panels k: 1.00 + (k - 2) * 0.2655."""
+    return tuple(round(plot.paper_time(k), 4) for k in panels)
+
+
+@dataclass(frozen=True)
+class Study:
+    """One figure of the paper: variants of a base scenario, and how to draw them.
+
+    kind: "compare" (one column per variant), "overlay" (the variants' free surfaces in one column),
+    "panels" (one result, a stack of panels) or "shock" (Fig. 11: shock position and u_max).
+    requires: scenario keys the study needs (it is unavailable until the validator knows them).
+    """
+
+    name: str
+    figure_name: str  # "Fig. 4"
+    description: str
+    variants: Mapping[str, Mapping[str, Any]]
+    base: Mapping[str, Any] = field(default_factory=dict)
+    source: str | None = None  # a scenario file; None: the built-in benchmark (scenarios/pudasaini2008.toml)
+    times: tuple[float, ...] = panel_times(*PAPER_PANELS)
+    kind: str = "compare"
+    view: str = "bed"
+    window: float | None = 1.0  # m, the last metre before the wall, as the paper; None: whole channel
+    exaggeration: float = 1.0
+    requires: tuple[str, ...] = ()
+
+    @property
+    def available(self) -> bool:
+        """True when every key in ``requires`` is known to the scenario validator."""
+        return set(self.requires) <= set(_core.scenario_keys())
+
+    def _check(self):
+        if not self.available:
+            missing = sorted(set(self.requires) - set(_core.scenario_keys()))
+            raise StudyUnavailable(f"study {self.name} ({self.figure_name}) needs the scenario key(s) "
+                                   f"{', '.join(missing)}, which this build of chute does not know yet")
+
+    def scenarios(self, fast: bool = False) -> dict[str, Scenario]:
+        """variant -> validated Scenario; fast: numerics.cells = FAST_CELLS. StudyUnavailable if needed."""
+        self._check()
+        start = Scenario.default() if self.source is None else Scenario.from_toml(self.source)
+        common = {**self.base, **({"numerics.cells": FAST_CELLS} if fast else {})}
+        return {name: start.with_values({**common, **values}) for name, values in self.variants.items()}
+
+    def figure(self, results: Mapping[str, Result]):
+        """The study's figure from ``run_study``'s results; returns a matplotlib Figure."""
+        look = dict(window=self.window, exaggeration=self.exaggeration, view=self.view)
+        if self.kind in ("compare", "overlay"):
+            return plot.compare(results, self.times, overlay=self.kind == "overlay", **look)
+        result = next(iter(results.values()))
+        if self.kind == "panels":
+            return plot.panels(result, self.times, **look)
+        if self.kind == "shock":
+            fig, grid = plot._new_figure(2, 1, (6.0, 6.5))
+            plot.shock_position(result, ax=grid[0, 0])
+            plot.u_max_vs_distance(result, ax=grid[1, 0])
+            return fig
+        raise ValueError(f"unknown study kind {self.kind!r}")
+
+
+def _study(*args, **kw) -> tuple[str, Study]:
+    s = Study(*args, **kw)
+    return s.name, s
+
+
+_S0 = {"physics.net_driving": False}
+STUDIES: dict[str, Study] = dict([
+    _study("fig03", "Fig. 3", "TVD limiters: minmod (most diffusive), woodward, superbee (most antidiffusive)",
+           {lim: {"numerics.limiter": lim} for lim in ("minmod", "woodward", "superbee")}),
+    _study("fig04", "Fig. 4", "channel slope zeta = 15, 25, 30, 35 deg, and the benchmark's 50 deg",
+           {f"zeta={z}": {"channel.slope": float(z)} for z in (15, 25, 30, 35, 50)}, window=None),
+    _study("fig05", "Fig. 5", "net driving acceleration s = 0 (physics.net_driving = false) against s != 0, "
+           "at zeta = 15 and 20 deg; depth exaggerated 2x",
+           {f"zeta={z} {s}": {"channel.slope": float(z), **(_S0 if s == "s=0" else {})}
+            for z in (15, 20) for s in ("s=0", "s!=0")}, window=None, exaggeration=2.0),
+    _study("fig06_phi", "Fig. 6 left", "internal friction phi = 30, 35, 40, 45 deg at delta = 22 deg",
+           {f"phi={p}": {"material.internal_friction": float(p)} for p in (30, 35, 40, 45)},
+           base={"material.bed_friction": 22.0}, kind="overlay"),
+    _study("fig06_delta", "Fig. 6 right", "bed friction delta = 10, 15, 20, 25 deg at phi = 33 deg",
+           {f"delta={d}": {"material.bed_friction": float(d)} for d in (10, 15, 20, 25)},
+           base={"material.internal_friction": 33.0}, kind="overlay"),
+    _study("fig07_velocity", "Fig. 7 left", "inlet velocity u_s = 0.25, 0.37, 0.5, 0.75 m/s at h_s = 6 cm "
+           "(the paper does not list its u_s; 15 l take 10 s at 0.25 m/s, so t_end = 14 s)",
+           {f"u_s={u}": {"inflow.velocity": u} for u in (0.25, 0.37, 0.5, 0.75)},
+           base={"inflow.depth": 0.06, "output.t_end": 14.0}, kind="overlay",
+           times=panel_times(*PAPER_PANELS) + (14.0,)),
+    _study("fig07_height", "Fig. 7 right", "inlet height h_s = 4, 6, 8, 10 cm at u_s = 0.37 m/s (t_end = 14 s)",
+           {f"h_s={h}": {"inflow.depth": h / 100} for h in (4, 6, 8, 10)},
+           base={"inflow.velocity": 0.37, "output.t_end": 14.0}, kind="overlay",
+           times=panel_times(*PAPER_PANELS) + (14.0,)),
+    _study("fig08", "Fig. 8", "stratified deposit: 5 materials of 3 l (15 l) released in sequence, "
+           "grey, blue, green, yellow, red (inflow.materials)",
+           {"stratified": {}}, kind="panels",
+           base={"inflow.materials": [{"name": c, "volume": 3.0} for c in ("grey", "blue", "green", "yellow", "red")]},
+           times=panel_times(2, 4, 8, 11, 15, 20, 22) + (10.0,), requires=("inflow.materials",)),
+    _study("fig09", "Fig. 9", "the benchmark at the paper's 22 panel times (zeta = 50, h_s = 6 cm, "
+           "u_s = 0.37 m/s, phi = 33, delta = 22)", {"benchmark": {}}, kind="panels",
+           times=panel_times(*range(1, 23))),
+    _study("fig10", "Fig. 10", "earth pressure: Savage-Hutter K, K = 1 (hydrostatic), ideal fluid (K = 1, no friction)",
+           {"savage-hutter K": {},
+            "K=1": {"physics.earth_pressure": "hydrostatic"},
+            "ideal fluid": {"physics.earth_pressure": "hydrostatic", "physics.friction": "none"}}, kind="overlay"),
+    _study("fig11", "Fig. 11", "shock position against time, u_max against its distance from the inlet "
+           "(benchmark; needs the series column shock)", {"benchmark": {}}, kind="shock"),
+])
+
+
+def _context():
+    methods = multiprocessing.get_all_start_methods()
+    return multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
+
+
+def run_study(name: str, fast: bool = False, workers: int | None = None) -> dict[str, Result]:
+    """Run every variant of STUDIES[name]; returns {variant: Result} in the registry's order.
+
+    Variants run in parallel processes (forkserver, else spawn), ``workers`` of them (default: the
+    CPU count, at most one per variant); workers = 1 runs them here. StudyUnavailable if the study
+    needs keys this build lacks; KeyError for an unknown study.
+    """
+    try:
+        study = STUDIES[name]
+    except KeyError:
+        raise KeyError(f"no study {name!r}; have {', '.join(STUDIES)}") from None
+    scenarios = study.scenarios(fast)
+    workers = max(1, min(workers or os.cpu_count() or 1, len(scenarios)))
+    if workers == 1:
+        return {variant: run(sc) for variant, sc in scenarios.items()}
+    with cf.ProcessPoolExecutor(max_workers=workers, mp_context=_context()) as pool:
+        futures = {variant: pool.submit(run, sc) for variant, sc in scenarios.items()}
+        return {variant: f.result() for variant, f in futures.items()}
