@@ -48,12 +48,23 @@ def test_cli_run_equals_chute_run(program, empty_scenario, tmp_path, coarse_resu
     assert cli.steps == coarse_result.steps and cli.scenario == coarse_result.scenario
 
 
+BAD = [  # the bad inputs: --set value, a piece of the one-line message
+    ("material.bed_friction=40", "material.bed_friction = 40 exceeds material.internal_friction = 33"),
+    ("numerics.cells=5", "numerics.cells = 5 is out of range"),
+    ("numerics.cfl=0.7", "numerics.cfl = 0.7 is out of range: allowed 0 < cfl <= 0.5"),
+    ("numerics.limiter=minmood", "is not a limiter: allowed minmod, woodward, superbee, vanleer (did you mean 'minmod'?)"),
+    ("numerics.limitr=minmod", "unknown key 'numerics.limitr' (did you mean 'numerics.limiter'?)"),
+]
+
+
 @pytest.mark.parametrize("program", ["chute_sim", "chute -m", "chute"])
-def test_bad_scenario_exits_2_and_writes_nothing(program, empty_scenario, tmp_path):
+@pytest.mark.parametrize("setting, message", BAD, ids=[b[0].split("=")[0] for b in BAD])
+def test_bad_scenario_exits_2_and_writes_nothing(program, setting, message, empty_scenario, tmp_path):
     out = tmp_path / "out.h5"
-    done = call(command(program) + ["run", str(empty_scenario), "-o", str(out), "--set", "numerics.cfl=0.7"])
+    done = call(command(program) + ["run", str(empty_scenario), "-o", str(out), "--set", setting])
     assert done.returncode == 2
-    assert "numerics.cfl = 0.7 is out of range" in done.stderr and "Traceback" not in done.stderr
+    assert message in done.stderr and "Traceback" not in done.stderr
+    assert len(done.stderr.strip().splitlines()) == 1
     assert sorted(p.name for p in tmp_path.iterdir()) == ["defaults.toml"]
 
 
