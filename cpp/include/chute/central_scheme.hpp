@@ -38,8 +38,8 @@ class CentralScheme {
     fill_ghosts(w, upstream, true);
     fill_ghosts(w, downstream, false);
     const double lambda = dt / w.dx;
-    find_held(w, upstream, downstream);
     predictor(w, dt, lambda);
+    hold_ends(w, upstream, downstream);
     if (upstream.type == End::Type::wall) mirror_predicted(State::ghosts, -1);
     if (downstream.type == End::Type::wall) mirror_predicted(State::ghosts + n_ - 1, +1);
     staggered_corrector(w, dt, lambda);
@@ -69,31 +69,17 @@ class CentralScheme {
   /// |g sin(zeta) - K g cos(zeta) (h_k+1 - h_k)/dx| <= g cos(zeta) tan(delta). Through a held
   /// interface no mass moves, and a cell whose two interfaces are held stays exactly at rest: this
   /// keeps a deposit free of the scheme's numerical diffusion. A wall holds what it pushes into; two
-  /// dry neighbours exchange nothing.
-  void find_held(const State& w, const End& upstream, const End& downstream) {
-    const double* __restrict h = w.h.data();
-    const double* __restrict m = w.m.data();
-    double* __restrict held = held_.data();
-    const double act = sh_.k_active * sh_.g_normal / w.dx, pass = sh_.k_passive * sh_.g_normal / w.dx;
-    const double along = sh_.g_along, bound = sh_.friction;
-    const double h_dry = sh_.h_dry;
-    const int first = State::ghosts - 1, end = State::ghosts + n_;
-#pragma omp simd
-    for (int k = first; k < end; ++k) {
-      // bitwise & and | (no short-circuit) keep the loop branch-free
-      const bool rest = (m[k] == 0.0) & (m[k + 1] == 0.0);
-      const bool dry = (h[k] <= h_dry) & (h[k + 1] <= h_dry);  // no material to move
-      // the driving force per unit mass over K in [K_act, K_pass] spans [lo, hi]; held if it meets the bound
-      const double dh = h[k + 1] - h[k];
-      const double lo = along - std::max(act * dh, pass * dh), hi = along - std::min(act * dh, pass * dh);
-      held[k] = rest & (dry | ((lo <= bound) & (hi >= -bound))) ? 1.0 : 0.0;
-    }
-    const auto wall = [&](const End& e, int k, double into) {
+  /// dry neighbours exchange nothing. The interior interfaces are decided in the predictor's loop,
+  /// the two ends here.
+  void hold_ends(const State& w, const End& upstream, const End& downstream) {
+    const double* m = w.m.data();
+    double* held = held_.data();
+    const auto end_interface = [&](const End& e, int k, double into) {
       if (e.type == End::Type::gate) held[k] = 0.0;
-      if (e.type == End::Type::wall) held[k] = m[k] == 0.0 && m[k + 1] == 0.0 && into * along >= -bound;
+      if (e.type == End::Type::wall) held[k] = m[k] == 0.0 && m[k + 1] == 0.0 && into * sh_.g_along >= -sh_.friction;
     };
-    wall(upstream, first, -1.0);
-    wall(downstream, end - 1, +1.0);
+    end_interface(upstream, State::ghosts - 1, -1.0);
+    end_interface(downstream, State::ghosts + n_ - 1, +1.0);
   }
 
   /// A wall is the mirror line of the flow: ghost values are the mirror images of the half-step
@@ -126,9 +112,20 @@ class CentralScheme {
     const double beta_act = sh_.k_active * sh_.g_normal, beta_pass = sh_.k_passive * sh_.g_normal;
     const double extends = 2.0 * sh_.active_strain * w.dx;  // du over the two cells i-1, i+1
     const double gravity = 0.5 * dt * sh_.g_along, friction = 0.5 * dt * sh_.friction, h_dry = sh_.h_dry;
+    double* __restrict held = held_.data();
+    const double act = sh_.k_active * sh_.g_normal / w.dx, pass = sh_.k_passive * sh_.g_normal / w.dx;
+    const double along = sh_.g_along, bound = sh_.friction;
     const int last = static_cast<int>(w.h.size()) - 1;
 #pragma omp simd
     for (int i = 1; i < last; ++i) {
+      // static hold of the interface x_{i+1/2} (see hold_ends): the driving force per unit mass over
+      // K in [K_act, K_pass] spans [lo, hi]; held if it meets the friction bound. Bitwise & and |
+      // keep the loop branch-free.
+      const double rise = h[i + 1] - h[i];
+      const double lo = along - std::max(act * rise, pass * rise), hi = along - std::min(act * rise, pass * rise);
+      const bool rest = (m[i] == 0.0) & (m[i + 1] == 0.0), dry = (h[i] <= h_dry) & (h[i + 1] <= h_dry);
+      held[i] = rest & (dry | ((lo <= bound) & (hi >= -bound))) ? 1.0 : 0.0;
+
       dh[i] = Limiter::slope(h[i] - h[i - 1], h[i + 1] - h[i]);
       dm[i] = Limiter::slope(m[i] - m[i - 1], m[i + 1] - m[i]);
       const double beta = u[i + 1] - u[i - 1] > extends ? beta_act : beta_pass;  // SavageHutter::k, central du
@@ -271,7 +268,9 @@ class CentralScheme {
     for (int i = first; i < end; ++i) {
       m_new[i] = h_new[i] > h_dry ? m_new[i] : 0.0;
       u[i] = m_new[i] / std::max(h_new[i], h_dry);
-      fastest = std::max(fastest, std::abs(u[i]) + std::sqrt(beta_max * h_new[i]));  // SavageHutter::max_speed
+      // SavageHutter::max_speed; the CFL bound needs no more than single precision (a vectorised
+      // float square root costs a quarter of a double one: 10 % of the step)
+      fastest = std::max(fastest, std::abs(u[i]) + double(std::sqrt(float(beta_max * h_new[i]))));
     }
     max_speed_ = fastest;
     w.h.swap(h_new_);
