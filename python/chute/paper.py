@@ -153,16 +153,14 @@ def _earth_pressure(r: Results) -> Check:
     runs = r["fig10"]
     wall = {n: _final(res, "h_wall") for n, res in runs.items()}
     support = {n: _final(res, "support") for n, res in runs.items()}
-    ideal = deposit_slope(runs["ideal fluid"])
-    horizontal = math.tan(math.radians(runs["ideal fluid"].scenario["channel.slope"]))  # dh/dx of a level surface
+    level = surface_angle(runs["ideal fluid"])  # deg from horizontal; frictionless, it still sloshes at t_end
     names = ["savage-hutter K", "K=1", "ideal fluid"]
     return Check("K = 1 gives a deeper heap with a shorter support than Savage-Hutter K; the ideal fluid the "
                  "deepest and shortest, with a nearly horizontal free surface (lake at rest)", "sec. V B, Fig. 10",
                  ", ".join(f"{n}: h_wall {wall[n]:.3f} m, support {support[n]:.3f} m" for n in names)
-                 + f"; ideal-fluid surface {surface_angle(runs['ideal fluid']):.1f} deg from horizontal",
+                 + f"; ideal-fluid surface {level:.1f} deg from horizontal",
                  wall["savage-hutter K"] < wall["K=1"] < wall["ideal fluid"]
-                 and support["savage-hutter K"] > support["K=1"] > support["ideal fluid"]
-                 and abs(ideal - horizontal) / horizontal < 0.15)
+                 and support["savage-hutter K"] > support["K=1"] > support["ideal fluid"] and abs(level) < 5.0)
 
 
 def _repose(r: Results) -> Check:
