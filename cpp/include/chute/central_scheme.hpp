@@ -109,7 +109,7 @@ class CentralScheme {
     double* __restrict hp = hp_.data();
     double* __restrict up = up_.data();
     double* __restrict flux = flux_.data();
-    const double beta_act = sh_.k_active * sh_.g_normal, beta_pass = sh_.k_passive * sh_.g_normal;
+    const double beta_act = beta_active_, beta_pass = beta_passive_;
     const double extends = 2.0 * sh_.active_strain * w.dx;  // du over the two cells i-1, i+1
     const double gravity = 0.5 * dt * sh_.g_along, friction = 0.5 * dt * sh_.friction, h_dry = sh_.h_dry;
     double* __restrict held = held_.data();
@@ -286,7 +286,7 @@ class CentralScheme {
       case End::Type::wall: phi_[k] = 0.0; break;
       case End::Type::outflow: break;
       case End::Type::gate: {
-        const double beta = (w.u[k + 1] - w.u[k] > sh_.active_strain * w.dx ? beta_active_ : beta_passive_);
+        const double beta = sh_.k(w.u[k + 1] - w.u[k], w.dx) * sh_.g_normal;
         const double q = end.depth * end.velocity;
         const double h_gate = std::max(end.depth, w.h[k + 1]);
         const double gate_momentum = lambda * (end.share * q * end.velocity + 0.5 * beta * h_gate * h_gate);
@@ -302,7 +302,7 @@ class CentralScheme {
   /// and pressure as seen from cell k), less half of its gravity and friction impulse.
   double interface_momentum_flux(const State& w, int k, double dt, double lambda) const {
     const double trial = staggered(w, dt, lambda).trial_momentum(k);
-    const double beta = (w.u[k + 1] - w.u[k] > sh_.active_strain * w.dx ? beta_active_ : beta_passive_);
+    const double beta = sh_.k(w.u[k + 1] - w.u[k], w.dx) * sh_.g_normal;
     const double gravity_and_friction = (ms_[k] - trial) + dt * sh_.g_along * 0.5 * (hp_[k] + hp_[k + 1]);
     return 0.5 * ms_[k] + 0.125 * dms_[k] - (0.5 * w.m[k + 1] - 0.125 * dm_[k + 1]) + flux_[k + 1] * up_[k + 1] +
            lambda * 0.5 * beta * hp_[k + 1] * hp_[k + 1] - 0.5 * gravity_and_friction;
