@@ -64,6 +64,7 @@ if(CHUTE_BUILD_PYTHON)
   pybind11_add_module(_core MODULE python/src/bindings.cpp WITH_SOABI)
   target_link_libraries(_core PRIVATE chute::hdf5 chute_optimise)
   install(TARGETS _core DESTINATION chute)
+  install(FILES scenarios/studies/pudasaini2008.toml DESTINATION chute RENAME studies.toml)  # read by chute.studies
   if(CHUTE_BUILD_APPS)
     # the wheel carries chute_sim too, so `pip install .` puts it on PATH
     install(TARGETS chute_sim RUNTIME DESTINATION ${SKBUILD_SCRIPTS_DIR})

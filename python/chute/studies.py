@@ -11,22 +11,19 @@ paper's panel k is at 1.00 + (k - 2) * 0.2655 s) and how to draw it (``kind``, `
     results = st.run_study("fig06_phi", fast=True)    # variants run in parallel processes
     st.STUDIES["fig06_phi"].figure(results).savefig("fig06_phi.png")
 
-The scenario files under ``scenarios/`` stay plain scenarios (the C++ reader accepts no extra tables).
+The studies are defined in ``scenarios/studies/pudasaini2008.toml`` (installed as ``chute/studies.toml``);
+the scenario files under ``scenarios/`` stay plain scenarios (the C++ reader accepts no extra tables).
 
 Cost: one benchmark variant takes ~1.4 s at 2000 cells (10 s simulated; ~2 s for the 14 s of Fig. 7)
 and ~0.05 s at 400 cells (``fast=True``). A whole study takes ~5-9 s full and under a second fast with
 2 workers (then mostly process start-up). ``chute study --list`` prints the registry, ``chute study NAME
 -o DIR [--fast]`` writes DIR/NAME.png.
-
-Known solver issue (at the time of writing): the low-slope variants blow up at the silo gate once the flow
-backs up to it (h at x = 0 above h_s, u far negative, millions of tiny steps, the run still "complete"):
-fig04 zeta=15 (at ~2.1 s); fig05 all four (zeta=15 s!=0 at ~2.1 s, the others at ~4.8-5.1 s). They keep the paper's
-values here; expect minutes of run time and nonsense until the gate condition is fixed.
 """
 
 from __future__ import annotations
 
 import concurrent.futures as cf
+from importlib import resources
 import multiprocessing
 import os
 from dataclasses import dataclass, field
@@ -35,7 +32,7 @@ from typing import Any, Mapping
 from . import _core, plot
 from .results import Result
 from .run import run
-from .scenario import Scenario
+from .scenario import Scenario, tomllib
 
 __all__ = ["Study", "STUDIES", "StudyUnavailable", "run_study", "panel_times", "FAST_CELLS", "PAPER_PANELS"]
 
@@ -108,51 +105,19 @@ class Study:
         raise ValueError(f"unknown study kind {self.kind!r}")
 
 
-def _study(*args, **kw) -> tuple[str, Study]:
-    s = Study(*args, **kw)
-    return s.name, s
+def _load(text: str) -> dict[str, Study]:
+    """The registry from the TOML text of ``scenarios/studies/pudasaini2008.toml``."""
+    studies = {}
+    for name, t in tomllib.loads(text).items():
+        window = t.get("window", 1.0)
+        times = panel_times(*t.get("panels", PAPER_PANELS)) + tuple(t.get("extra_times", ()))
+        studies[name] = Study(name, t["figure"], t["description"], t["variants"], base=t.get("base", {}),
+                              times=times, kind=t.get("kind", "compare"), window=window or None,
+                              exaggeration=t.get("exaggeration", 1.0), requires=tuple(t.get("requires", ())))
+    return studies
 
 
-_S0 = {"physics.net_driving": False}
-STUDIES: dict[str, Study] = dict([
-    _study("fig03", "Fig. 3", "TVD limiters: minmod (most diffusive), woodward, superbee (most antidiffusive)",
-           {lim: {"numerics.limiter": lim} for lim in ("minmod", "woodward", "superbee")}),
-    _study("fig04", "Fig. 4", "channel slope zeta = 15, 25, 30, 35 deg, and the benchmark's 50 deg",
-           {f"zeta={z}": {"channel.slope": float(z)} for z in (15, 25, 30, 35, 50)}, window=None),
-    _study("fig05", "Fig. 5", "net driving acceleration s = 0 (physics.net_driving = false) against s != 0, "
-           "at zeta = 15 and 20 deg; depth exaggerated 2x",
-           {f"zeta={z} {s}": {"channel.slope": float(z), **(_S0 if s == "s=0" else {})}
-            for z in (15, 20) for s in ("s=0", "s!=0")}, window=None, exaggeration=2.0),
-    _study("fig06_phi", "Fig. 6 left", "internal friction phi = 30, 35, 40, 45 deg at delta = 22 deg",
-           {f"phi={p}": {"material.internal_friction": float(p)} for p in (30, 35, 40, 45)},
-           base={"material.bed_friction": 22.0}, kind="overlay"),
-    _study("fig06_delta", "Fig. 6 right", "bed friction delta = 10, 15, 20, 25 deg at phi = 33 deg",
-           {f"delta={d}": {"material.bed_friction": float(d)} for d in (10, 15, 20, 25)},
-           base={"material.internal_friction": 33.0}, kind="overlay"),
-    _study("fig07_velocity", "Fig. 7 left", "inlet velocity u_s = 0.25, 0.37, 0.5, 0.75 m/s at h_s = 6 cm "
-           "(the paper does not list its u_s; 15 l take 10 s at 0.25 m/s, so t_end = 14 s)",
-           {f"u_s={u}": {"inflow.velocity": u} for u in (0.25, 0.37, 0.5, 0.75)},
-           base={"inflow.depth": 0.06, "output.t_end": 14.0}, kind="overlay",
-           times=panel_times(*PAPER_PANELS) + (14.0,)),
-    _study("fig07_height", "Fig. 7 right", "inlet height h_s = 4, 6, 8, 10 cm at u_s = 0.37 m/s (t_end = 14 s)",
-           {f"h_s={h}": {"inflow.depth": h / 100} for h in (4, 6, 8, 10)},
-           base={"inflow.velocity": 0.37, "output.t_end": 14.0}, kind="overlay",
-           times=panel_times(*PAPER_PANELS) + (14.0,)),
-    _study("fig08", "Fig. 8", "stratified deposit: 5 materials of 3 l (15 l) released in sequence, "
-           "grey, blue, green, yellow, red (inflow.materials)",
-           {"stratified": {}}, kind="panels",
-           base={"inflow.materials": [{"name": c, "volume": 3.0} for c in ("grey", "blue", "green", "yellow", "red")]},
-           times=panel_times(2, 4, 8, 11, 15, 20, 22) + (10.0,), requires=("inflow.materials",)),
-    _study("fig09", "Fig. 9", "the benchmark at the paper's 22 panel times (zeta = 50, h_s = 6 cm, "
-           "u_s = 0.37 m/s, phi = 33, delta = 22)", {"benchmark": {}}, kind="panels",
-           times=panel_times(*range(1, 23))),
-    _study("fig10", "Fig. 10", "earth pressure: Savage-Hutter K, K = 1 (hydrostatic), ideal fluid (K = 1, no friction)",
-           {"savage-hutter K": {},
-            "K=1": {"physics.earth_pressure": "hydrostatic"},
-            "ideal fluid": {"physics.earth_pressure": "hydrostatic", "physics.friction": "none"}}, kind="overlay"),
-    _study("fig11", "Fig. 11", "shock position against time, u_max against its distance from the inlet "
-           "(benchmark; needs the series column shock)", {"benchmark": {}}, kind="shock"),
-])
+STUDIES: dict[str, Study] = _load((resources.files(__package__) / "studies.toml").read_text())
 
 
 def _context():
