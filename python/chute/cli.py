@@ -4,6 +4,7 @@
     chute plot OUT.h5 -o FIG.png [--times T ...] [--view bed|inclined] [--window 1.0] [--exaggeration 1.0]
     chute animate OUT.h5 -o FILM.gif [--fps 5] [--view bed|inclined] [--window 1.0] [--exaggeration 1.0]
     chute study [NAME ...] -o DIR [--fast] [--workers N] [--results]   (chute study --list: the studies)
+    chute paper [-o DIR] [--fast] [--workers N]   every study, its figure, the paper's claims checked
 
 Exit status: 0 success, 1 the run or the output failed, 2 the command line or the scenario is wrong.
 """
@@ -46,7 +47,7 @@ def _plot(args) -> int:
     from . import plot
 
     fig = plot.panels(load(args.result), args.times, **_look(args))
-    fig.savefig(args.output, dpi=args.dpi)
+    plot.save(fig, args.output, dpi=args.dpi)
     return 0
 
 
@@ -62,7 +63,7 @@ def _animate(args) -> int:
 
 
 def _study(args) -> int:
-    from . import studies
+    from . import plot, studies
 
     if args.list:
         for s in studies.STUDIES.values():
@@ -90,7 +91,7 @@ def _study(args) -> int:
                 result.save(os.path.join(args.output, f"{name}_{_file_name(variant)}.h5"))
         path = os.path.join(args.output, f"{name}.png")
         try:
-            study.figure(results).savefig(path, dpi=args.dpi)
+            plot.save(study.figure(results), path, dpi=args.dpi)
         except KeyError as e:  # a series column this build lacks
             print(f"chute: {name}: {e.args[0]}", file=sys.stderr)
             status = 1
@@ -117,12 +118,28 @@ def _file_name(variant: str) -> str:
     return "".join(c if c.isalnum() or c in "=.-" else "_" for c in variant)
 
 
+def _number(minimum: float, inclusive: bool):
+    """An argparse type: a float >= minimum (inclusive) or > minimum, else a usage error (exit 2)."""
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+        if not (value >= minimum if inclusive else value > minimum):
+            raise argparse.ArgumentTypeError(f"{text} is out of range: allowed {'>=' if inclusive else '>'} {minimum:g}")
+        return value
+    return parse
+
+
+POSITIVE, NON_NEGATIVE = _number(0.0, False), _number(0.0, True)
+
+
 def _add_look(p) -> None:
     p.add_argument("--view", choices=("bed", "inclined"), default="bed",
                    help="bed: the bed drawn horizontal (the paper's figures); inclined: true geometry")
-    p.add_argument("--window", type=float, default=1.0,
+    p.add_argument("--window", type=NON_NEGATIVE, default=1.0,
                    help="m, the last WINDOW metres of the channel, 0 for all of it (default 1)")
-    p.add_argument("--exaggeration", type=float, default=1.0, help="vertical exaggeration of the depth (default 1)")
+    p.add_argument("--exaggeration", type=POSITIVE, default=1.0, help="vertical exaggeration of the depth (default 1)")
 
 
 def parser() -> argparse.ArgumentParser:
@@ -143,15 +160,15 @@ def parser() -> argparse.ArgumentParser:
     f.add_argument("-o", "--output", required=True, help="image file (PNG, PDF, SVG, ...)")
     f.add_argument("--times", type=float, nargs="+", metavar="T", help="s, snapshot times (default: all)")
     _add_look(f)
-    f.add_argument("--dpi", type=float, default=150.0, help="resolution of raster images (default 150)")
+    f.add_argument("--dpi", type=POSITIVE, default=150.0, help="resolution of raster images (default 150)")
     f.set_defaults(func=_plot)
 
     a = sub.add_parser("animate", help="write the snapshots of a result as an animation (GIF; MP4 with ffmpeg)")
     a.add_argument("result", help="result file (HDF5) from chute run or chute_sim run")
     a.add_argument("-o", "--output", required=True, help="animation file: .gif (Pillow) or .mp4 (ffmpeg)")
-    a.add_argument("--fps", type=float, default=5.0, help="frames (snapshots) per second (default 5)")
+    a.add_argument("--fps", type=POSITIVE, default=5.0, help="frames (snapshots) per second (default 5)")
     _add_look(a)
-    a.add_argument("--dpi", type=float, default=100.0, help="resolution of the frames (default 100)")
+    a.add_argument("--dpi", type=POSITIVE, default=100.0, help="resolution of the frames (default 100)")
     a.set_defaults(func=_animate)
 
     s = sub.add_parser("study", help="run studies of the paper (Figs. 3-11) and draw their figures")
@@ -161,11 +178,11 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("--fast", action="store_true", help="coarse grid (numerics.cells = 400): seconds instead of a minute")
     s.add_argument("--workers", type=int, help="parallel processes (default: the CPU count)")
     s.add_argument("--results", action="store_true", help="also write each variant's result (HDF5)")
-    s.add_argument("--dpi", type=float, default=120.0, help="resolution of the figures (default 120)")
+    s.add_argument("--dpi", type=POSITIVE, default=120.0, help="resolution of the figures (default 120)")
     s.set_defaults(func=_study)
 
     q = sub.add_parser("paper", help="run every study of the paper, draw its figures and check its claims")
-    q.add_argument("--out", default="paper", metavar="DIR", help="folder for the figures and summary.md/json (default paper)")
+    q.add_argument("-o", "--out", default="paper", metavar="DIR", help="folder for the figures and summary.md/json (default paper)")
     q.add_argument("--fast", action="store_true", help="coarse grids (numerics.cells = 400)")
     q.add_argument("--workers", type=int, help="parallel processes (default: the CPU count)")
     q.set_defaults(func=_paper)

@@ -15,6 +15,7 @@ from typing import Callable, Mapping
 
 import numpy as np
 
+from . import plot
 from .results import Result
 from .studies import STUDIES, run_study
 
@@ -46,6 +47,8 @@ def deposit_slope(res: Result, snapshot: int = -1) -> float:
     h, x = res.h[snapshot], res.x
     shallow = np.nonzero(h <= 1e-3)[0]
     toe = shallow[-1] + 1 if shallow.size else 0
+    if toe >= len(x) - 2:
+        return math.nan
     a, b = x[toe] + 0.25 * (x[-1] - x[toe]), x[toe] + 0.75 * (x[-1] - x[toe])
     inside = (x >= a) & (x <= b)
     return float(np.polyfit(x[inside], h[inside], 1)[0]) if inside.sum() >= 3 else math.nan
@@ -238,7 +241,7 @@ def run_paper(out: str | Path = "paper", fast: bool = False, workers: int | None
             continue
         results[name] = run_study(name, fast=fast, workers=workers)
         figure = study.figure(results[name])
-        figure.savefig(out / f"{name}.png", dpi=110)
+        plot.save(figure, out / f"{name}.png", dpi=110)
         progress(f"{name}: {len(results[name])} runs, {out / (name + '.png')}")
     checks = check_claims(results)
     table = _table(results)

@@ -9,6 +9,7 @@ angle zeta towards the wall, the depth normal to the bed).
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import math
 import os
@@ -19,7 +20,7 @@ import numpy as np
 
 from .results import SERIES_COLUMNS, Result
 
-__all__ = ["panels", "compare", "series", "shock_position", "u_max_vs_distance", "wall_force", "animate",
+__all__ = ["save", "panels", "compare", "series", "shock_position", "u_max_vs_distance", "wall_force", "animate",
            "paper_time", "paper_panel", "VIEWS"]
 
 MASS = "0.6"  # grey fill of the granular mass
@@ -39,6 +40,27 @@ def paper_panel(t: float, tol: float = 5e-4) -> int | None:
     """The paper's panel number k >= 1 whose time is within tol (s) of t, else None."""
     k = round((t - PANEL_START) / PANEL_STEP) + 2
     return k if k >= 1 and abs(paper_time(k) - t) <= tol else None
+
+
+@contextlib.contextmanager
+def _replacing(path: str | os.PathLike):
+    """Yields a temporary name beside ``path`` (same extension) that replaces ``path`` only once it is
+    complete: a failed or interrupted write never leaves a half-written image."""
+    path = os.fspath(path)
+    head, tail = os.path.split(path)
+    temporary = os.path.join(head, f".{tail}.{os.getpid()}.tmp{os.path.splitext(path)[1]}")
+    try:
+        yield temporary
+        os.replace(temporary, path)
+    finally:
+        if os.path.exists(temporary):
+            os.remove(temporary)
+
+
+def save(figure, path: str | os.PathLike, dpi: float = 150.0) -> None:
+    """Save a figure to ``path`` (format from the extension) atomically."""
+    with _replacing(path) as temporary:
+        figure.savefig(temporary, dpi=dpi)
 
 
 def _new_figure(rows: int, cols: int, figsize, **kw):
@@ -367,7 +389,7 @@ def animate(result: Result, path: str | os.PathLike, *, fps: float = 5.0, view: 
     w, h = frame.size()
     fig, grid = _new_figure(1, 1, (w + 0.8, h + 0.9))
     a = grid[0, 0]
-    with writer.saving(fig, path, dpi):
+    with _replacing(path) as temporary, writer.saving(fig, temporary, dpi):
         for k in index:
             a.clear()
             frame.draw(a, result, k)

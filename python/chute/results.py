@@ -124,10 +124,11 @@ class Result:
             raise ValueError("the result has no series rows")
         start = s["volume"][0]
         balance = s["volume"][-1] + s["outflow"][-1] - s["released"][-1] - start
+        total = start + s["released"][-1]  # m^3 that the channel has held
         return {**{name: getattr(self, name) for name in EVENTS},
                 **{name: float(s[name][-1]) for name in ("h_wall", "support", "deposited")},
                 "u_max": float(s["u_max"].max()), "released": float(s["released"][-1]),
-                "mass_error": float(abs(balance) / (start + s["released"][-1]))}
+                "mass_error": float(abs(balance) / total) if total > 0 else 0.0}
 
     def snapshot(self, t: float) -> int:
         """Index of the snapshot nearest to time t (s)."""

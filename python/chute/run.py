@@ -27,6 +27,5 @@ def run(scenario: Scenario | str | os.PathLike, h=None, u=None) -> Result:
     if h is not None:
         h = np.asarray(h, dtype=float)
         u = np.zeros_like(h) if u is None else np.asarray(u, dtype=float)
-    # the scenario's own text and overrides, not its normalized TOML: to_toml writes `times = []` when no
-    # paper panel time precedes t_end, and parse_scenario refuses that (see test_scenario.py)
+    # the scenario's own text and overrides, parsed by the same C++ path as chute_sim --set
     return Result(_core.run(scenario.text, scenario.source, list(scenario.overrides), h, u), scenario)

@@ -113,7 +113,8 @@ def _load(text: str) -> dict[str, Study]:
         times = panel_times(*t.get("panels", PAPER_PANELS)) + tuple(t.get("extra_times", ()))
         studies[name] = Study(name, t["figure"], t["description"], t["variants"], base=t.get("base", {}),
                               times=times, kind=t.get("kind", "compare"), window=window or None,
-                              exaggeration=t.get("exaggeration", 1.0), requires=tuple(t.get("requires", ())))
+                              exaggeration=t.get("exaggeration", 1.0), requires=tuple(t.get("requires", ())),
+                              view=t.get("view", "bed"), source=t.get("source"))
     return studies
 
 

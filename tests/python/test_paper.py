@@ -1,7 +1,8 @@
 """The paper's claims (Pudasaini & Kroener 2008, secs. IV-V), each checked on coarse grids.
 
-Two claims disagree with this model; they are strict xfails whose reasons are documented in
-docs/physics.md, so that a change that makes them agree is noticed.
+Three claims disagree with this model; they are strict xfails whose reasons are documented in
+docs/physics.md ("The paper's claims, checked by chute paper"), so that a change that makes them
+agree is noticed.
 """
 
 import json
@@ -11,7 +12,7 @@ import pytest
 from chute import paper
 
 DISAGREE = {
-    "_slope_15": "model: at 15 deg the silo's 15 l reach the 2 m wall at 4.3 s (docs/physics.md, 'Paper claims')",
+    "_slope_15": "model: at 15 deg the silo's 15 l reach the 2 m wall at 4.3 s (docs/physics.md)",
     "_inlet": "model: faster inflow builds a slightly taller, shorter heap, h_wall +8 % from 0.25 to 0.75 m/s",
 }
 

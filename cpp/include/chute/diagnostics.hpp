@@ -48,7 +48,7 @@ struct Diagnostics {
   double u_max = 0.0;
   // m, centre of the downstream-most deep cell with |u| >= (1 - speed_tie) u_max; 0 if u_max = 0
   double x_u_max = 0.0;
-  // m/s, mean speed sum(h |u|) / sum(h) over all cells: total momentum over volume (0 when empty)
+  // m/s, mean speed sum(h |u|) / sum(h) over all cells (0 when empty)
   double u_mean = 0.0;
   // m, depth of the last cell, next to the downstream end
   double h_wall = 0.0;

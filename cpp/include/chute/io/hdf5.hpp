@@ -147,7 +147,7 @@ inline const std::vector<Column>& series_columns() {
       {"x_u_max", &Series::x_u_max, "m", "position of u_max (downstream-most on ties)"},
       {"h_wall", &Series::h_wall, "m", "depth in the cell next to the downstream end"},
       {"front", &Series::front, "m", "downslope-most point deeper than front_depth (0 when dry)"},
-      {"u_mean", &Series::u_mean, "m s-1", "mean speed, total momentum over volume"},
+      {"u_mean", &Series::u_mean, "m s-1", "mean speed, sum(h |u|) / sum(h)"},
       {"shock", &Series::shock, "m", "granular jump position, x_u_max upstream of the jump (NaN: no jump)"},
       {"shock_depth", &Series::shock_depth, "m", "steepest depth rise downstream of x_u_max (NaN: no jump)"},
       {"shock_speed", &Series::shock_speed, "m s-1", "time derivative of shock (NaN where undefined)"},
