@@ -136,8 +136,6 @@ def test_compare_has_rows_of_times_and_columns_of_variants(variants, tmp_path):
 
 
 def test_fig11_plots_read_the_series(coarse_result):
-    if "shock" not in coarse_result.series:
-        pytest.skip("this build has no shock diagnostics")
     fig = chute.plot.shock_position(coarse_result)
     t, shock = coarse_result.series.time, coarse_result.series.shock
     np.testing.assert_array_equal(fig.axes[0].lines[0].get_ydata(), shock[np.isfinite(shock)])

@@ -67,19 +67,12 @@ def test_panel_times_are_the_papers():
     assert st.STUDIES["fig07_velocity"].scenarios()["u_s=0.25"].get("output.t_end") == 14.0  # 15 l take 10 s
 
 
-def test_stratified_study_waits_for_materials():
+def test_stratified_study_releases_five_materials():
     study = st.STUDIES["fig08"]
-    assert study.requires == ("inflow.materials",)
-    if study.available:  # the solver knows the key: 5 x 3 l in the paper's order
-        sc = study.scenarios()["stratified"]
-        assert sc.get("inflow.volume") == 15.0
-        assert sc.get("inflow.materials") == [{"name": c, "volume": 3.0}
-                                              for c in ("grey", "blue", "green", "yellow", "red")]
-    else:
-        with pytest.raises(st.StudyUnavailable, match="inflow.materials"):
-            study.scenarios()
-        with pytest.raises(st.StudyUnavailable, match="fig08"):
-            st.run_study("fig08", fast=True)
+    assert study.requires == ("inflow.materials",) and study.available
+    sc = study.scenarios()["stratified"]  # 5 x 3 l in the paper's order
+    assert sc.get("inflow.volume") == 15.0
+    assert sc.get("inflow.materials") == [{"name": c, "volume": 3.0} for c in ("grey", "blue", "green", "yellow", "red")]
 
 
 def test_a_study_needing_an_unknown_key_is_unavailable():
