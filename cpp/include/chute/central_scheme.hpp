@@ -228,7 +228,6 @@ class CentralScheme {
     double* __restrict dms = dms_.data();
     double* __restrict phi = phi_.data();
     double* __restrict h_new = h_new_.data();
-    double* __restrict m_new = m_new_.data();
     const double* __restrict held = held_.data();
 #pragma omp simd
     for (int k = first - 1; k < end; ++k) {
@@ -239,11 +238,7 @@ class CentralScheme {
       const double through = 0.5 * hs[k] + 0.125 * dhs[k] - (0.5 * h[k + 1] - 0.125 * dh[k + 1]) + flux[k + 1];
       phi[k] = held[k] != 0.0 ? 0.0 : through;
     }
-#pragma omp simd
-    for (int i = first; i < end; ++i)  // a cell between two held interfaces stays at rest
-      m_new[i] = held[i - 1] * held[i] != 0.0 ? 0.0 : 0.5 * (ms[i - 1] + ms[i]) + 0.125 * (dms[i - 1] - dms[i]);
-    impose_end(w, upstream, first - 1, dt, lambda);
-    impose_end(w, downstream, end - 1, dt, lambda);
+    const double gate_momentum = impose_end(w, upstream, first - 1, dt, lambda) + impose_end(w, downstream, end - 1, dt, lambda);
     int negative = 0;
 #pragma omp simd reduction(| : negative)
     for (int i = first; i < end; ++i) {
@@ -251,22 +246,28 @@ class CentralScheme {
       negative |= h_new[i] < 0.0;
     }
     if (negative) keep_depth_positive(w, first, end);
-    commit(w);
+    commit(w, gate_momentum);
     return {phi[first - 1] * w.dx, -phi[end - 1] * w.dx};
   }
 
-  /// Makes the new cell values the state (m := 0 on dry cells, u = m/h) and records the wave speeds;
-  /// the arrays are swapped, not copied (ghost cells are refilled at the start of every step).
-  void commit(State& w) {
+  /// Makes the new cell values the state and records the wave speeds: momentum is the average of the
+  /// staggered reconstruction (a cell between two held interfaces stays at rest; the gate's momentum
+  /// correction goes to the first cell), m := 0 on dry cells, u = m/h. The arrays are swapped, not
+  /// copied (ghost cells are refilled at the start of every step).
+  void commit(State& w, double gate_momentum) {
     const int first = State::ghosts, end = State::ghosts + n_;
     const double* __restrict h_new = h_new_.data();
+    const double* __restrict ms = ms_.data();
+    const double* __restrict dms = dms_.data();
+    const double* __restrict held = held_.data();
     double* __restrict m_new = m_new_.data();
     double* __restrict u = w.u.data();
     const double h_dry = sh_.h_dry, beta_max = std::max(sh_.k_active, sh_.k_passive) * sh_.g_normal;
     double fastest = 0.0;
 #pragma omp simd reduction(max : fastest)
     for (int i = first; i < end; ++i) {
-      m_new[i] = h_new[i] > h_dry ? m_new[i] : 0.0;
+      const double m = held[i - 1] * held[i] != 0.0 ? 0.0 : 0.5 * (ms[i - 1] + ms[i]) + 0.125 * (dms[i - 1] - dms[i]);
+      m_new[i] = h_new[i] > h_dry ? m + (i == first ? gate_momentum : 0.0) : 0.0;
       u[i] = m_new[i] / std::max(h_new[i], h_dry);
       // SavageHutter::max_speed; the CFL bound needs no more than single precision (a vectorised
       // float square root costs a quarter of a double one: 10 % of the step)
@@ -281,20 +282,21 @@ class CentralScheme {
   /// q dt for an open gate, the scheme's own for outflow. The gate's momentum flux q u_s + beta h^2/2
   /// replaces the scheme's, with h the larger of the opening h_s and the depth against the gate:
   /// when the flow backs up above the opening, the silo's front plate takes its pressure like a wall.
-  void impose_end(const State& w, const End& end, int k, double dt, double lambda) {
+  /// Returns the gate's momentum correction for the first cell (0 for the other ends).
+  double impose_end(const State& w, const End& end, int k, double dt, double lambda) {
     switch (end.type) {
-      case End::Type::wall: phi_[k] = 0.0; break;
-      case End::Type::outflow: break;
+      case End::Type::wall: phi_[k] = 0.0; return 0.0;
+      case End::Type::outflow: return 0.0;
       case End::Type::gate: {
         const double beta = sh_.k(w.u[k + 1] - w.u[k], w.dx) * sh_.g_normal;
         const double q = end.depth * end.velocity;
         const double h_gate = std::max(end.depth, w.h[k + 1]);
         const double gate_momentum = lambda * (end.share * q * end.velocity + 0.5 * beta * h_gate * h_gate);
-        m_new_[k + 1] += gate_momentum - interface_momentum_flux(w, k, dt, lambda);
         phi_[k] = end.share * lambda * q;
-        break;
+        return gate_momentum - interface_momentum_flux(w, k, dt, lambda);
       }
     }
+    return 0.0;
   }
 
   /// The scheme's momentum flux through x_{k+1/2}, consistent with the projection: the right half of
