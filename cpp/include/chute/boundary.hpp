@@ -53,7 +53,6 @@ class SiloGate {
 
   void add_released(double area) { released_ = std::min(capacity_, released_ + area); }
   double released() const { return released_; }   // m^2 (volume per unit width)
-  double capacity() const { return capacity_; }   // m^2
   bool open() const { return released_ < capacity_; }
 
  private:

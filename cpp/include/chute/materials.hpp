@@ -48,9 +48,6 @@ class MaterialTracers {
     q_ += transfer_.leftCols(n) - transfer_.rightCols(n);
   }
 
-  /// Depth of each material in each cell (m), (material, cell).
-  const Eigen::ArrayXXd& depths() const { return q_; }
-
   /// Strata: the top of each layer above the bed (m), (material, cell), layers in release order.
   Eigen::ArrayXXd strata() const {
     Eigen::ArrayXXd top = q_;
