@@ -124,9 +124,9 @@ TEST(ScenarioToml, ToTomlWritesEveryKeyInSections) {
 
 TEST(ScenarioToml, Keys) {
   const auto keys = scenario_keys();
-  EXPECT_EQ(keys.size(), 35u);
+  EXPECT_EQ(keys.size(), 39u);
   EXPECT_EQ(keys.front(), "channel.length");
-  EXPECT_EQ(keys.back(), "output.stop_speed");
+  EXPECT_EQ(keys.back(), "output.checkpoint_steps");
   for (const char* key : {"physics.earth_pressure", "inflow.hydrograph", "numerics.limiter", "output.times"})
     EXPECT_NE(std::find(keys.begin(), keys.end(), key), keys.end()) << key;
 }

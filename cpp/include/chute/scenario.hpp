@@ -83,6 +83,8 @@ struct Numerics {
   std::string limiter = "minmod";    // minmod | woodward | superbee | vanleer
   double cfl = 0.45;                 // Courant number, <= 0.5
   double dry_depth = 1e-6;           // m, below this a cell is dry: u := 0
+  double min_time_step = 1e-10;      // s, a CFL step shorter than this stops the run as a fault
+  double mass_tolerance = 1e-9;      // relative drift of the mass balance that stops the run as a fault
 };
 
 struct Output {
@@ -91,6 +93,8 @@ struct Output {
   double series_interval = 0.005;     // s, spacing of rows in the series group; 0 = every step
   double front_depth = 1e-4;          // m, depth above which a cell counts as reached by the flow
   double stop_speed = 0.01;           // m/s, the flow has stopped once the mean speed stays below this
+  double checkpoint_interval = 0.0;   // s of wall-clock time between checkpoints; 0 = none
+  long long checkpoint_steps = 0;     // time steps between checkpoints; 0 = none
 };
 
 struct Scenario {

@@ -218,6 +218,22 @@ KeySpec real(const std::string& section, const std::string& name, Get get, Range
           [=](const Scenario& s, const std::string& where) { check_number(where, key, get(s), range); }};
 }
 
+/// An integer count: `range` bounds it (as a double, for the message).
+template <class Get>
+KeySpec integer(const std::string& section, const std::string& name, Get get, Range range) {
+  const std::string key = section + "." + name;
+  return {section, name,
+          [=](Scenario& s, const toml::node& n, const std::string& where) {
+            if (!n.is_integer()) wrong_type(where, key, "an integer", n);
+            get(s) = n.as_integer()->get();
+          },
+          [=](const Scenario& s) { return std::to_string(get(s)); },
+          [=](const Scenario& s, const std::string& where) {
+            if (!range.contains(double(get(s))))
+              fail(where, key + " = " + std::to_string(get(s)) + " is out of range: allowed " + range.allowed(leaf(key)));
+          }};
+}
+
 template <class Get>
 KeySpec boolean(const std::string& section, const std::string& name, Get get) {
   const std::string key = section + "." + name;
@@ -476,11 +492,15 @@ inline const std::vector<KeySpec>& specs() {
       limiter(),
       real(CHUTE_KEY(numerics, cfl), gt(0).le(0.5)),
       real(CHUTE_KEY(numerics, dry_depth), gt(0).lt(1)),
+      real(CHUTE_KEY(numerics, min_time_step), gt(0)),
+      real(CHUTE_KEY(numerics, mass_tolerance), gt(0).lt(1)),
       real(CHUTE_KEY(output, t_end), gt(0)),
       times(),
       real(CHUTE_KEY(output, series_interval), ge(0)),
       real(CHUTE_KEY(output, front_depth), gt(0)),
       real(CHUTE_KEY(output, stop_speed), gt(0)),
+      real(CHUTE_KEY(output, checkpoint_interval), ge(0)),
+      integer(CHUTE_KEY(output, checkpoint_steps), ge(0)),
   };
   return table;
 }
