@@ -29,7 +29,14 @@ target_include_directories(chute INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(chute INTERFACE Eigen3::Eigen)
 target_compile_features(chute INTERFACE cxx_std_17)
-target_compile_definitions(chute INTERFACE CHUTE_VERSION="${PROJECT_VERSION}")
+# Provenance written into every result file: version, build type and the git revision at configure time.
+execute_process(COMMAND git -C "${CMAKE_CURRENT_SOURCE_DIR}" describe --always --dirty --abbrev=12
+                OUTPUT_VARIABLE _chute_revision OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE _git)
+if(NOT _git EQUAL 0 OR _chute_revision STREQUAL "")
+  set(_chute_revision "unknown")
+endif()
+target_compile_definitions(chute INTERFACE CHUTE_VERSION="${PROJECT_VERSION}" CHUTE_GIT_REVISION="${_chute_revision}"
+                                           CHUTE_BUILD_TYPE="$<IF:$<CONFIG:>,unspecified,$<CONFIG>>")
 
 # --- scenario files (TOML, toml++) and HDF5 output: separate targets so numerics never see them ---
 find_package(tomlplusplus REQUIRED)

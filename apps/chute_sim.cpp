@@ -1,14 +1,20 @@
 // chute_sim: runs a scenario file (TOML) with the NOC Savage-Hutter solver and writes HDF5.
-//   chute_sim run SCENARIO.toml -o OUT.h5 [--set key=value ...] [--quiet]
+//   chute_sim run SCENARIO.toml -o OUT.h5 [--set key=value ...] [--checkpoint FILE] [--quiet]
+//   chute_sim run --restart CHECKPOINT.h5 -o OUT.h5 [--checkpoint FILE] [--quiet]
 //   chute_sim check SCENARIO.toml [--set key=value ...] [--print]
 //   chute_sim bench [SCENARIO.toml] [--set key=value ...] [--repeat N]
-// Exit status: 0 success, 1 the run or the output failed, 2 the command line or the scenario is wrong.
+// Exit status: 0 success, 1 the run or the output failed, 2 the command line or the scenario is wrong;
+// on SIGINT or SIGTERM the output so far is written (complete = 0, restartable) and the process then
+// ends by the same signal, as the shell expects.
+#include <signal.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -25,7 +31,40 @@ chute::Scenario read_scenario(const std::string& path, const std::vector<std::st
   return path.empty() ? chute::parse_scenario("", "<defaults>", overrides) : chute::load_scenario(path, overrides);
 }
 
-/// A one-line progress report on stderr, redrawn at most five times a second.
+/// The signal that asked the run to stop (SIGINT, SIGTERM), or 0. The first one stops the run after
+/// the current step; the handler then resets, so that a second one ends the process at once.
+volatile std::sig_atomic_t stop_signal = 0;
+
+extern "C" void request_stop(int sig) { stop_signal = sig; }
+
+void catch_stop_signals() {
+  struct sigaction action {};
+  action.sa_handler = request_stop;
+  action.sa_flags = SA_RESETHAND;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+/// Holds SIGINT and SIGTERM while a file is written, so that no signal can leave it half done.
+class BlockStopSignals {
+ public:
+  BlockStopSignals() {
+    sigemptyset(&set_);
+    sigaddset(&set_, SIGINT);
+    sigaddset(&set_, SIGTERM);
+    sigprocmask(SIG_BLOCK, &set_, &old_);
+  }
+  ~BlockStopSignals() { sigprocmask(SIG_SETMASK, &old_, nullptr); }
+  BlockStopSignals(const BlockStopSignals&) = delete;
+  BlockStopSignals& operator=(const BlockStopSignals&) = delete;
+
+ private:
+  sigset_t set_, old_;
+};
+
+/// A one-line progress report on stderr, redrawn at most five times a second; stops the run when
+/// a stop signal has arrived.
 struct Progress {
   bool enabled;
   double t_end;
@@ -35,32 +74,96 @@ struct Progress {
       last = Clock::now();
       std::fprintf(stderr, "\rt = %8.4f / %g s  %3.0f%%  %lld steps", t, t_end, 100.0 * t / t_end, steps);
     }
-    return true;
+    return stop_signal == 0;
   }
   void done() const {
     if (enabled) std::fprintf(stderr, "\r%60s\r", "");
   }
 };
 
-int run(const std::string& path, const std::string& out, const std::vector<std::string>& overrides, bool quiet) {
-  const chute::Scenario s = read_scenario(path, overrides);
-  chute::check_writable(out);  // refuse before spending the run
-  chute::Simulation sim(s);
-  Progress progress{!quiet && isatty(STDERR_FILENO), s.output.t_end};
-  const auto start = Clock::now();
-  chute::Result result = chute::simulate(sim, progress);
-  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+/// "out/run.h5" -> "out/run.checkpoint.h5".
+std::string default_checkpoint(const std::string& out) {
+  std::filesystem::path p(out);
+  return (p.parent_path() / (p.stem().string() + ".checkpoint.h5")).string();
+}
+
+struct RunOptions {
+  std::string scenario, out, restart, checkpoint;
+  std::vector<std::string> overrides;
+  bool quiet = false;
+};
+
+int run(RunOptions o) {
+  chute::Checkpoint start;
+  chute::Scenario s;
+  std::string source = o.scenario;
+  if (o.restart.empty()) {
+    s = read_scenario(o.scenario, o.overrides);
+  } else {
+    if (!o.overrides.empty())
+      throw chute::ScenarioError("--set " + o.overrides.front() + ": not allowed with --restart, which continues the "
+                                 "checkpoint's scenario unchanged");
+    start = chute::read_checkpoint(o.restart);
+    s = chute::parse_scenario(start.result.scenario_toml, o.restart + " (scenario of the checkpoint)");
+    if (!o.scenario.empty() && chute::to_toml(read_scenario(o.scenario, {})) != start.result.scenario_toml)
+      throw chute::ScenarioError(o.scenario + ": differs from the scenario of the checkpoint " + o.restart +
+                                 "; allowed: the same scenario, or none");
+    source = o.restart;
+  }
+  if (o.checkpoint.empty()) o.checkpoint = default_checkpoint(o.out);
+  chute::check_writable(o.out);  // refuse before spending the run
+  if (s.output.checkpoint_interval > 0 || s.output.checkpoint_steps > 0) chute::check_writable(o.checkpoint);
+  const std::string scenario_text = chute::to_toml(s);
+
+  const auto make_simulation = [&] {
+    if (o.restart.empty()) return chute::Simulation(s);
+    try {
+      return chute::Simulation(s, start.resume);
+    } catch (const std::invalid_argument& e) {
+      throw chute::OutputError("cannot continue from '" + o.restart + "': " + e.what());
+    }
+  };
+  chute::Simulation sim = make_simulation();
+  const auto write_checkpoint = [&](chute::Result so_far, const chute::ResumeState& resume) {
+    so_far.scenario_toml = scenario_text;
+    so_far.message = "checkpoint at t = " + std::to_string(resume.time) + " s";
+    BlockStopSignals hold;
+    chute::write_result(o.checkpoint, so_far, &resume);
+  };
+  Progress progress{!o.quiet && isatty(STDERR_FILENO), s.output.t_end};
+  catch_stop_signals();
+  const auto clock = Clock::now();
+  chute::Result result = chute::simulate(sim, progress, chute::Checkpoints::from(s.output, write_checkpoint),
+                                         std::move(start.result));
+  const double seconds = std::chrono::duration<double>(Clock::now() - clock).count();
   progress.done();
-  result.scenario_toml = chute::to_toml(s);
-  chute::write_result(out, result, CHUTE_VERSION);
+  result.scenario_toml = scenario_text;
+  const int sig = stop_signal;
+  if (sig != 0)
+    result.message = std::string("interrupted by ") + (sig == SIGINT ? "SIGINT" : "SIGTERM") + " at t = " +
+                     std::to_string(sim.time()) + " s";
+  {
+    BlockStopSignals hold;
+    const chute::ResumeState resume = sim.resume_state();
+    chute::write_result(o.out, result, sig != 0 ? &resume : nullptr);  // an interrupted run can be continued
+  }
+  if (result.complete) {
+    std::error_code ec;
+    std::filesystem::remove(o.checkpoint, ec);  // superseded by the complete output
+  }
   if (!result.complete) {
-    std::cerr << "chute_sim: " << path << ": " << result.message << " (output so far in " << out << ", complete = 0)\n";
+    std::cerr << "chute_sim: " << source << ": " << result.message << " (output so far in " << o.out
+              << ", complete = 0" << (sig != 0 ? "; continue with --restart " + o.out : std::string()) << ")\n";
+    if (sig != 0) {
+      signal(sig, SIG_DFL);
+      raise(sig);  // the conventional status: terminated by the signal
+    }
     return 1;
   }
-  if (!quiet)
-    std::fprintf(stderr, "%s: %lld steps x %d cells in %.2f s (%.1f M cell-steps/s) -> %s\n", path.c_str(),
+  if (!o.quiet)
+    std::fprintf(stderr, "%s: %lld steps x %d cells in %.2f s (%.1f M cell-steps/s) -> %s\n", source.c_str(),
                  result.steps, s.numerics.cells, seconds, result.steps * double(s.numerics.cells) / seconds / 1e6,
-                 out.c_str());
+                 o.out.c_str());
   return 0;
 }
 
@@ -102,19 +205,29 @@ int main(int argc, char** argv) {
   CLI::App app{"chute_sim " CHUTE_VERSION ": granular chute flows (Savage-Hutter equations, NOC scheme)"};
   app.set_version_flag("--version", "chute_sim " CHUTE_VERSION);
   app.require_subcommand(1);
-  std::string path, out;
+  std::string path;
   std::vector<std::string> overrides;
-  bool quiet = false, print = false;
+  RunOptions run_options;
+  bool print = false;
   int repeat = 5;
   const auto add_set = [&](CLI::App* cmd) {
-    cmd->add_option("--set", overrides, "override a scenario key: key=value (value in TOML syntax)")->take_all();
+    cmd->add_option("--set", overrides, "override a scenario key: key=value (value in TOML syntax); repeatable")
+        ->allow_extra_args(false)
+        ->take_all();
   };
 
   CLI::App* run_cmd = app.add_subcommand("run", "run a scenario and write HDF5");
-  run_cmd->add_option("scenario", path, "scenario file (TOML)")->required();
-  run_cmd->add_option("-o,--output", out, "output file (HDF5)")->required();
-  run_cmd->add_flag("-q,--quiet", quiet, "no progress line or summary");
-  add_set(run_cmd);
+  RunOptions& ro = run_options;
+  run_cmd->add_option("scenario", ro.scenario, "scenario file (TOML); with --restart optional, must then match");
+  run_cmd->add_option("-o,--output", ro.out, "output file (HDF5)")->required();
+  run_cmd->add_option("--restart", ro.restart, "continue from a checkpoint or the output of an interrupted run");
+  run_cmd->add_option("--checkpoint", ro.checkpoint,
+                      "checkpoint file, written every output.checkpoint_interval s / checkpoint_steps steps "
+                      "(default: OUTPUT with .checkpoint.h5; removed when the run completes)");
+  run_cmd->add_flag("-q,--quiet", ro.quiet, "no progress line or summary");
+  run_cmd->add_option("--set", ro.overrides, "override a scenario key: key=value (value in TOML syntax); repeatable")
+      ->allow_extra_args(false)
+      ->take_all();
 
   CLI::App* check_cmd = app.add_subcommand("check", "validate a scenario without running it");
   check_cmd->add_option("scenario", path, "scenario file (TOML)")->required();
@@ -132,9 +245,14 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   try {
-    if (*run_cmd) return run(path, out, overrides, quiet);
+    if (*run_cmd) {
+      if (ro.scenario.empty() && ro.restart.empty()) throw CLI::RequiredError("scenario (or --restart)");
+      return run(ro);
+    }
     if (*check_cmd) return check(path, overrides, print);
     if (*bench_cmd) return bench(path, overrides, repeat);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
   } catch (const chute::ScenarioError& e) {
     std::cerr << "chute_sim: " << e.what() << "\n";
     return 2;

@@ -14,10 +14,10 @@ from ._core import OutputError, ScenarioError, earth_pressure_coefficients, limi
 from ._core import version as __version__
 from . import plot
 from .results import Result, Series, load
-from .run import run
+from .run import resume, run
 from .scenario import Scenario
 
 __all__ = [
-    "Scenario", "Result", "Series", "run", "load", "plot", "ScenarioError", "OutputError",
+    "Scenario", "Result", "Series", "run", "resume", "load", "plot", "ScenarioError", "OutputError",
     "earth_pressure_coefficients", "limiter_names", "scenario_keys", "__version__",
 ]

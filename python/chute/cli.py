@@ -1,6 +1,7 @@
 """The ``chute`` command:
 
-    chute run SCENARIO.toml -o OUT.h5 [--set key=value ...] [-q]
+    chute run SCENARIO.toml -o OUT.h5 [--set key=value ...] [--checkpoint FILE] [-q]
+    chute run --restart CHECKPOINT.h5 -o OUT.h5 [--checkpoint FILE] [-q]
     chute plot OUT.h5 -o FIG.png [--times T ...] [--view bed|inclined] [--window 1.0] [--exaggeration 1.0]
     chute animate OUT.h5 -o FILM.gif [--fps 5] [--view bed|inclined] [--window 1.0] [--exaggeration 1.0]
     chute study [NAME ...] -o DIR [--fast] [--workers N] [--results]   (chute study --list: the studies)
@@ -18,23 +19,38 @@ import time
 
 from . import _core
 from .results import load
-from .run import run
+from .run import resume, run
 from .scenario import Scenario, ScenarioError
 
 
 def _run(args) -> int:
-    scenario = Scenario.from_toml(args.scenario, args.set)
+    if args.restart is None and args.scenario is None:
+        raise SystemExit("chute run: error: give a scenario file or --restart CHECKPOINT")
+    if args.restart is not None and args.set:
+        raise ScenarioError(f"--set {args.set[0]}: not allowed with --restart, which continues the checkpoint's "
+                            "scenario unchanged")
+    source = args.restart or args.scenario
     _core.check_writable(args.output)  # refuse before spending the run
     start = time.perf_counter()
-    result = run(scenario)
+    if args.restart is None:
+        result = run(Scenario.from_toml(args.scenario, args.set), checkpoint=args.checkpoint)
+    else:
+        if args.scenario is not None:
+            expected = load(args.restart).scenario.toml
+            if Scenario.from_toml(args.scenario).toml != expected:
+                raise ScenarioError(f"{args.scenario}: differs from the scenario of the checkpoint {args.restart}; "
+                                    "allowed: the same scenario, or none")
+        result = resume(args.restart, checkpoint=args.checkpoint)
     seconds = time.perf_counter() - start
     result.save(args.output)
     if not result.complete:
-        print(f"chute: {args.scenario}: {result.message} (output so far in {args.output}, complete = 0)",
+        print(f"chute: {source}: {result.message} (output so far in {args.output}, complete = 0)",
               file=sys.stderr)
         return 1
+    if args.checkpoint is not None and os.path.exists(args.checkpoint):
+        os.remove(args.checkpoint)  # superseded by the complete output
     if not args.quiet:
-        print(f"{args.scenario}: {result.steps} steps x {result.x.size} cells in {seconds:.2f} s -> {args.output}",
+        print(f"{source}: {result.steps} steps x {result.x.size} cells in {seconds:.2f} s -> {args.output}",
               file=sys.stderr)
     return 0
 
@@ -148,8 +164,11 @@ def parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True)
 
     r = sub.add_parser("run", help="run a scenario and write HDF5")
-    r.add_argument("scenario", help="scenario file (TOML)")
+    r.add_argument("scenario", nargs="?", help="scenario file (TOML); with --restart optional, must then match")
     r.add_argument("-o", "--output", required=True, help="output file (HDF5)")
+    r.add_argument("--restart", metavar="CHECKPOINT", help="continue from a checkpoint or an interrupted run's output")
+    r.add_argument("--checkpoint", metavar="FILE", help="write checkpoints here (every output.checkpoint_interval s "
+                   "or checkpoint_steps steps, and on Ctrl-C); removed when the run completes")
     r.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="override a scenario key (value in TOML syntax); repeatable")
     r.add_argument("-q", "--quiet", action="store_true", help="no summary line")

@@ -75,7 +75,9 @@ class Result:
     order (None without materials; paper sec. IV E, Fig. 8);
     impact_time (s), impact_velocity (m/s), stop_time (s), the events (floats, NaN if they did not
     happen; see ``chute.results.EVENTS``); steps, time steps taken; complete, False if the run
-    stopped early (then message says why); scenario, the :class:`Scenario` that was run.
+    stopped early (then message says why); scenario, the :class:`Scenario` that was run;
+    provenance, a dict: chute_version, build_type, git_revision, compiler, host, started and finished
+    (UTC, ISO 8601) and restarts (times the run was continued from a checkpoint).
     """
 
     def __init__(self, data: Mapping, scenario: Scenario | None = None):
@@ -92,12 +94,14 @@ class Result:
         self.complete = bool(data["complete"])
         self.message = str(data["message"])
         self.scenario = scenario if scenario is not None else Scenario.from_text(data["scenario"], "<result>")
+        self.provenance = dict(data.get("provenance", {}))
 
     def _data(self) -> dict:
         return {"x": self.x, "time": self.time, "h": self.h, "u": self.u, "series": dict(self.series),
                 "materials": list(self.materials), "strata": self.strata,
                 **{name: getattr(self, name) for name in EVENTS}, "steps": self.steps,
-                "complete": self.complete, "message": self.message, "scenario": self.scenario.toml}
+                "complete": self.complete, "message": self.message, "scenario": self.scenario.toml,
+                "provenance": dict(self.provenance)}
 
     def __reduce__(self):  # for copy and pickle (e.g. multiprocessing): arrays stay read-only
         return Result, (self._data(), self.scenario)
@@ -157,7 +161,8 @@ class Result:
                               {"units": "m", "long_name": "top of each material's layer above the bed"})
         return xr.Dataset(data, coords, attrs={"scenario": self.scenario.toml, "steps": self.steps,
                                                "complete": int(self.complete), "message": self.message,
-                                               **{name: getattr(self, name) for name in EVENTS}})
+                                               **{name: getattr(self, name) for name in EVENTS},
+                                               **self.provenance})
 
     def __repr__(self) -> str:
         state = "complete" if self.complete else f"incomplete: {self.message}"

@@ -78,6 +78,10 @@ py::dict to_dict(const chute::Result& r) {
   d["complete"] = r.complete;
   d["message"] = r.message;
   d["scenario"] = r.scenario_toml;
+  py::dict provenance;
+  for (const auto& [name, member] : chute::h5detail::provenance_attributes()) provenance[name] = r.provenance.*member;
+  provenance["restarts"] = r.provenance.restarts;
+  d["provenance"] = provenance;
   return d;
 }
 
@@ -101,22 +105,27 @@ chute::Result from_dict(const py::dict& d) {
   r.complete = d["complete"].cast<bool>();
   r.message = d["message"].cast<std::string>();
   r.scenario_toml = d["scenario"].cast<std::string>();
+  if (d.contains("provenance")) {
+    const py::dict p = d["provenance"].cast<py::dict>();
+    for (const auto& [name, member] : chute::h5detail::provenance_attributes())
+      if (p.contains(name)) r.provenance.*member = p[name].cast<std::string>();
+    if (p.contains("restarts")) r.provenance.restarts = p["restarts"].cast<long long>();
+  }
   return r;
 }
 
 // --- entry points ---
 
-py::dict run(const std::string& text, const std::string& source, const std::vector<std::string>& overrides,
-             const std::optional<py::object>& h0, const std::optional<py::object>& u0) {
-  const chute::Scenario s = chute::parse_scenario(text, source, overrides);
-  if (h0.has_value() != u0.has_value()) throw py::value_error("give both initial h and u, or neither");
-  chute::Simulation sim = h0 ? chute::Simulation(s, chute::initial_state(s, to_eigen(*h0, "h"), to_eigen(*u0, "u")))
-                             : chute::Simulation(s);
-
+/// Runs sim to the end with the GIL released, polling for Ctrl-C every 0.1 s of wall time. With a
+/// checkpoint path, checkpoints are written as the scenario's output keys say, and once more when
+/// Ctrl-C stops the run (before KeyboardInterrupt is raised).
+py::dict execute(chute::Simulation& sim, const std::string& checkpoint, chute::Result so_far = {}) {
+  const chute::Scenario& s = sim.scenario();
+  const std::string text = chute::to_toml(s);
+  if (!checkpoint.empty()) chute::check_writable(checkpoint);
   using Clock = std::chrono::steady_clock;
   Clock::time_point last = Clock::now();
   bool interrupted = false;
-  // called after every step without the GIL: take it briefly every 0.1 s to let Python see Ctrl-C
   auto progress = [&](double, long long) {
     if (Clock::now() - last < std::chrono::milliseconds(100)) return true;
     last = Clock::now();
@@ -124,14 +133,45 @@ py::dict run(const std::string& text, const std::string& source, const std::vect
     interrupted = PyErr_CheckSignals() != 0;  // sets KeyboardInterrupt (or the handler's error)
     return !interrupted;
   };
+  const auto write_checkpoint = [&](chute::Result r, const chute::ResumeState& resume) {
+    r.scenario_toml = text;
+    r.message = "checkpoint at t = " + std::to_string(resume.time) + " s";
+    chute::write_result(checkpoint, r, &resume);
+  };
+  chute::Checkpoints checkpoints;
+  if (!checkpoint.empty()) checkpoints = chute::Checkpoints::from(s.output, write_checkpoint);
   chute::Result result;
   {
     py::gil_scoped_release nogil;
-    result = chute::simulate(sim, progress);
+    result = chute::simulate(sim, progress, checkpoints, std::move(so_far));
+    if (interrupted && !checkpoint.empty()) write_checkpoint(result, sim.resume_state());
   }
   if (interrupted) throw py::error_already_set();
-  result.scenario_toml = chute::to_toml(s);
+  result.scenario_toml = text;
   return to_dict(result);
+}
+
+py::dict run(const std::string& text, const std::string& source, const std::vector<std::string>& overrides,
+             const std::optional<py::object>& h0, const std::optional<py::object>& u0, const std::string& checkpoint) {
+  const chute::Scenario s = chute::parse_scenario(text, source, overrides);
+  if (h0.has_value() != u0.has_value()) throw py::value_error("give both initial h and u, or neither");
+  chute::Simulation sim = h0 ? chute::Simulation(s, chute::initial_state(s, to_eigen(*h0, "h"), to_eigen(*u0, "u")))
+                             : chute::Simulation(s);
+  return execute(sim, checkpoint);
+}
+
+py::dict resume(const std::string& path, const std::string& checkpoint) {
+  chute::Checkpoint start = chute::read_checkpoint(path);
+  const chute::Scenario s = chute::parse_scenario(start.result.scenario_toml, path + " (scenario of the checkpoint)");
+  const auto make_simulation = [&] {
+    try {
+      return chute::Simulation(s, start.resume);
+    } catch (const std::invalid_argument& e) {
+      throw chute::OutputError("cannot continue from '" + path + "': " + e.what());
+    }
+  };
+  chute::Simulation sim = make_simulation();
+  return execute(sim, checkpoint, std::move(start.result));
 }
 
 }  // namespace
@@ -180,12 +220,15 @@ PYBIND11_MODULE(_core, m) {
       "Savage-Hutter (K_act, K_pass) for friction angles phi, delta in degrees; ValueError if delta > phi.");
   m.def("run", &run, py::arg("text"), py::arg("source") = "<scenario>",
         py::arg("overrides") = std::vector<std::string>{}, py::arg("h") = py::none(), py::arg("u") = py::none(),
+        py::arg("checkpoint") = "",
         "Run a scenario given as for parse_scenario (optionally from initial cell arrays h in m, u in m/s);\n"
-        "return the result dict.");
+        "return the result dict. checkpoint: file for checkpoints ('' for none).");
+  m.def("resume", &resume, py::arg("path"), py::arg("checkpoint") = "",
+        "Continue the run of a checkpoint file (or of an interrupted run's output); return the result dict.");
   m.def(
       "save",
       [](const std::filesystem::path& path, const py::dict& result) {
-        chute::write_result(path.string(), from_dict(result), CHUTE_VERSION);
+        chute::write_result(path.string(), from_dict(result));
       },
       py::arg("path"), py::arg("result"), "Write a result dict to HDF5 (atomically, the chute_sim layout).");
   m.def(

@@ -41,6 +41,10 @@ Result small_result() {
   r.complete = false;
   r.scenario_toml = "[channel]\nlength = 2.0\n# Überlauf, φ = 33°\n";
   r.message = "stopped: CFL number 1.7 > 1";
+  r.provenance = chute::this_build();
+  r.provenance.version = "1.2.3";
+  r.provenance.started = "2026-12-15T09:00:00Z", r.provenance.finished = "2026-12-15T09:00:02Z";
+  r.provenance.restarts = 2;
   return r;
 }
 
@@ -65,6 +69,9 @@ void expect_same(const Result& a, const Result& b) {
   EXPECT_EQ(a.complete, b.complete);
   EXPECT_EQ(a.scenario_toml, b.scenario_toml);
   EXPECT_EQ(a.message, b.message);
+  for (const auto& [name, member] : chute::h5detail::provenance_attributes())
+    EXPECT_EQ(a.provenance.*member, b.provenance.*member) << name;
+  EXPECT_EQ(a.provenance.restarts, b.provenance.restarts);
 }
 
 // The OutputError message of f(), or "" if it did not throw one.
@@ -96,7 +103,7 @@ class Hdf5 : public ::testing::Test {
 
 TEST_F(Hdf5, RoundTrip) {
   const Result r = small_result();
-  chute::write_result(file("out.h5"), r, "1.2.3");
+  chute::write_result(file("out.h5"), r);
   expect_same(chute::read_result(file("out.h5")), r);
   EXPECT_EQ(entries(), 1u);  // no temporary left behind
 
@@ -121,7 +128,7 @@ TEST_F(Hdf5, EmptySeriesAndNoSnapshots) {
   r.h.resize(0, 3);
   r.u.resize(0, 3);
   r.complete = true;
-  chute::write_result(file("empty.h5"), r, "0.1");
+  chute::write_result(file("empty.h5"), r);
   const Result back = chute::read_result(file("empty.h5"));
   expect_same(back, r);
   EXPECT_EQ(back.series.size(), 0u);
@@ -132,16 +139,16 @@ TEST_F(Hdf5, EmptySeriesAndNoSnapshots) {
 TEST_F(Hdf5, InconsistentResultIsRefused) {
   Result r = small_result();
   r.series.front.pop_back();
-  EXPECT_NE(error_of([&] { chute::write_result(file("bad.h5"), r, "1"); }).find("front"), std::string::npos);
+  EXPECT_NE(error_of([&] { chute::write_result(file("bad.h5"), r); }).find("front"), std::string::npos);
   r = small_result();
   r.h.resize(2, 4);
-  EXPECT_THROW(chute::write_result(file("bad.h5"), r, "1"), OutputError);
+  EXPECT_THROW(chute::write_result(file("bad.h5"), r), OutputError);
   EXPECT_EQ(entries(), 0u);
 }
 
 TEST_F(Hdf5, WriteIntoMissingFolderThrowsAndLeavesNothing) {
   const std::string path = file("missing/out.h5");
-  const std::string msg = error_of([&] { chute::write_result(path, small_result(), "1"); });
+  const std::string msg = error_of([&] { chute::write_result(path, small_result()); });
   EXPECT_NE(msg.find(path), std::string::npos) << msg;
   EXPECT_NE(msg.find("does not exist"), std::string::npos) << msg;
   EXPECT_FALSE(fs::exists(dir / "missing"));
@@ -151,7 +158,7 @@ TEST_F(Hdf5, WriteIntoMissingFolderThrowsAndLeavesNothing) {
 TEST_F(Hdf5, FailedRenameRemovesTemporary) {
   // the target is a non-empty folder: the file is written, the rename fails
   fs::create_directories(dir / "out.h5" / "keep");
-  const std::string msg = error_of([&] { chute::write_result(file("out.h5"), small_result(), "1"); });
+  const std::string msg = error_of([&] { chute::write_result(file("out.h5"), small_result()); });
   EXPECT_NE(msg.find(file("out.h5")), std::string::npos) << msg;
   EXPECT_TRUE(fs::is_directory(dir / "out.h5" / "keep"));
   EXPECT_EQ(entries(), 1u);
@@ -164,12 +171,12 @@ TEST_F(Hdf5, OverwriteReplacesCompletely) {
   big.x = Eigen::ArrayXd::LinSpaced(2000, 0, 2);
   big.h = Eigen::ArrayXXd::Constant(3, 2000, 7.0);
   big.u = Eigen::ArrayXXd::Constant(3, 2000, -1.0);
-  chute::write_result(path, big, "1");
+  chute::write_result(path, big);
   const auto big_size = fs::file_size(path);
   Result small = small_result();
   small.complete = true;
   small.message.clear();
-  chute::write_result(path, small, "2");
+  chute::write_result(path, small);
   expect_same(chute::read_result(path), small);
   EXPECT_LT(fs::file_size(path), big_size);
   EXPECT_EQ(entries(), 1u);
@@ -190,7 +197,7 @@ TEST_F(Hdf5, ReadingForeignFilesThrowsWithThePath) {
       {"", "stop_time"}};
   for (const auto& [link, attr] : removals) {
     const std::string path = file("foreign.h5");
-    chute::write_result(path, small_result(), "1");
+    chute::write_result(path, small_result());
     const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     ASSERT_GE(f, 0);
     ASSERT_GE(link.empty() ? H5Adelete(f, attr.c_str()) : H5Ldelete(f, link.c_str(), H5P_DEFAULT), 0);
@@ -203,7 +210,7 @@ TEST_F(Hdf5, ReadingForeignFilesThrowsWithThePath) {
 
 TEST_F(Hdf5, TruncatedFilesThrow) {
   const std::string good = file("good.h5"), cut = file("cut.h5");
-  chute::write_result(good, small_result(), "1");
+  chute::write_result(good, small_result());
   const auto size = fs::file_size(good);
   for (std::uintmax_t n = 0; n < size; n += 61) {
     fs::copy_file(good, cut, fs::copy_options::overwrite_existing);

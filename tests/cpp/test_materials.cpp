@@ -61,7 +61,7 @@ TEST(Materials, EachIsConservedAndTheStrataFollowTheRelease) {
 TEST(Materials, StrataRoundTripThroughHdf5) {
   const chute::Result r = chute::simulate(chute::parse_scenario(five_colours, "fig8.toml", {"output.t_end=3.0", "output.times=[1.0, 3.0]"}));
   const std::string path = ::testing::TempDir() + "strata.h5";
-  chute::write_result(path, r, "test");
+  chute::write_result(path, r);
   const chute::Result back = chute::read_result(path);
   EXPECT_EQ(back.materials, r.materials);
   EXPECT_TRUE((back.strata == r.strata).all());

@@ -52,7 +52,8 @@ class CentralScheme {
   /// (positive downstream): the fluxes that materials are transported with.
   auto interface_flux() const { return phi_.segment(State::ghosts - 1, n_ + 1); }
 
-  /// Largest |u| + sqrt(beta h) over the interior after the last step (or after `measure`).
+  /// Largest |u| + sqrt(beta h) over the interior after the last step (or after `measure`); NaN if
+  /// some cell's depth or velocity is NaN or infinite.
   double max_speed() const { return max_speed_; }
   double measure(const State& w) {
     max_speed_ = 0.0;
@@ -263,17 +264,19 @@ class CentralScheme {
     double* __restrict m_new = m_new_.data();
     double* __restrict u = w.u.data();
     const double h_dry = sh_.h_dry, beta_max = std::max(sh_.k_active, sh_.k_passive) * sh_.g_normal;
-    double fastest = 0.0;
-#pragma omp simd reduction(max : fastest)
+    double fastest = 0.0, total = 0.0;
+#pragma omp simd reduction(max : fastest) reduction(+ : total)
     for (int i = first; i < end; ++i) {
       const double m = held[i - 1] * held[i] != 0.0 ? 0.0 : 0.5 * (ms[i - 1] + ms[i]) + 0.125 * (dms[i - 1] - dms[i]);
       m_new[i] = h_new[i] > h_dry ? m + (i == first ? gate_momentum : 0.0) : 0.0;
       u[i] = m_new[i] / std::max(h_new[i], h_dry);
       // SavageHutter::max_speed; the CFL bound needs no more than single precision (a vectorised
       // float square root costs a quarter of a double one: 10 % of the step)
-      fastest = std::max(fastest, std::abs(u[i]) + double(std::sqrt(float(beta_max * h_new[i]))));
+      const double speed = std::abs(u[i]) + double(std::sqrt(float(beta_max * h_new[i])));
+      fastest = std::max(fastest, speed);
+      total += speed;  // NaN and inf survive a sum but not a max: the fault check
     }
-    max_speed_ = fastest;
+    max_speed_ = std::isfinite(total) ? fastest : std::numeric_limits<double>::quiet_NaN();
     w.h.swap(h_new_);
     w.m.swap(m_new_);
   }

@@ -48,6 +48,10 @@ class MaterialTracers {
     q_ += transfer_.leftCols(n) - transfer_.rightCols(n);
   }
 
+  /// Depth share of each material (m), (material, cell): what a checkpoint stores.
+  const Eigen::ArrayXXd& depths() const { return q_; }
+  void restore(const Eigen::ArrayXXd& depths) { q_ = depths; }
+
   /// Strata: the top of each layer above the bed (m), (material, cell), layers in release order.
   Eigen::ArrayXXd strata() const {
     Eigen::ArrayXXd top = q_;

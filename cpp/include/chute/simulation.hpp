@@ -4,6 +4,9 @@
 #pragma once
 
 #include <cmath>
+#include <cstdio>
+#include <functional>
+#include <chrono>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -21,7 +24,8 @@
 
 namespace chute {
 
-/// A fault of the numerical solution (NaN, collapsing time step): the run stops, output so far is kept.
+/// A fault of the numerical solution (NaN or inf, a collapsing time step, a drifting mass balance):
+/// the run stops, the output so far is kept. The message names the time, the cell and the quantity.
 struct NumericalError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
@@ -74,7 +78,33 @@ class Simulation {
       : scenario_(s), physics_(SavageHutter::from(s)), state_(std::move(initial)), gate_(s.inflow, s.channel.width),
         gauge_{s.channel.width, s.output.front_depth, s.material.density, physics_.k_passive * physics_.g_normal,
                s.boundary.downstream == BoundaryKind::wall},
-        tracers_(release_volumes(s), s.numerics.cells) {}
+        tracers_(release_volumes(s), s.numerics.cells), initial_volume_(diagnose(state_, gauge_).volume) {}
+
+  /// Continues a run of scenario s from a checkpoint; std::invalid_argument if it does not fit s.
+  Simulation(const Scenario& s, const ResumeState& r) : Simulation(s) {
+    const Eigen::Index padded = state_.h.size();
+    if (r.h.size() != padded || r.m.size() != padded || r.u.size() != padded)
+      throw std::invalid_argument("the checkpoint's state has " + std::to_string(r.h.size()) + " values, the scenario needs " +
+                                  std::to_string(padded) + " (numerics.cells + 6 ghosts)");
+    if (r.tracers.rows() != tracers_.count() || (tracers_.active() && r.tracers.cols() != state_.cells))
+      throw std::invalid_argument("the checkpoint's material tracers do not fit the scenario's inflow.materials");
+    if (!(r.time >= 0.0 && r.time <= s.output.t_end) || r.steps < 0 || r.next_output < 0)
+      throw std::invalid_argument("the checkpoint's time or step count is out of range");
+    state_.h = r.h, state_.m = r.m, state_.u = r.u;
+    if (tracers_.active()) tracers_.restore(r.tracers);
+    gate_.add_released(r.released);
+    t_ = r.time, steps_ = r.steps, next_output_ = std::size_t(r.next_output), next_sample_ = r.next_sample;
+    speed_ = r.speed, outflow_ = r.outflow, initial_volume_ = r.initial_volume, events_ = r.events;
+    started_ = true;
+  }
+
+  /// The state to continue from after the last step (or before the first).
+  ResumeState resume_state() const {
+    ResumeState r{t_, steps_, static_cast<long long>(next_output_), next_sample_, speed_, gate_.released(), outflow_,
+                  initial_volume_, events_, state_.h, state_.m, state_.u, {}};
+    if (tracers_.active()) r.tracers = tracers_.depths();
+    return r;
+  }
 
   /// Runs from t = 0 to output.t_end. The observer provides
   ///   void snapshot(double t, const State&, const MaterialTracers&);   at t = 0 if requested, each
@@ -99,6 +129,7 @@ class Simulation {
   const Events& events() const { return events_; }  // so far
   const MaterialTracers& tracers() const { return tracers_; }
   const std::vector<MaterialRelease>& materials() const { return scenario_.inflow.materials; }
+  const Scenario& scenario() const { return scenario_; }
 
  private:
   /// m^2 per unit width of each material, in release order.
@@ -135,7 +166,20 @@ class Simulation {
       events_.stop_time = undefined;
     else if (std::isnan(events_.stop_time))
       events_.stop_time = t_;
-    observer.sample(Sample{t_, gate_.released() * width, outflow_ * width, d});
+    const Sample row{t_, gate_.released() * width, outflow_ * width, d};
+    observer.sample(row);
+    check_mass_balance(row);
+  }
+
+  /// The volume in the channel against what is known to have entered and left.
+  void check_mass_balance(const Sample& row) const {
+    const double expected = initial_volume_ + row.released - row.outflow, volume = row.diagnostics.volume;
+    const double scale = std::max({initial_volume_ + row.released, volume, 0.0});
+    const double drift = scale > 0.0 ? std::abs(volume - expected) / scale : 0.0;
+    if (!(drift <= scenario_.numerics.mass_tolerance))
+      throw NumericalError(fault("the mass balance drifted by " + number(drift) + " (relative) past numerics.mass_tolerance = " +
+                                 number(scenario_.numerics.mass_tolerance) + ": " + number(volume) + " m^3 in the channel, " +
+                                 number(expected) + " m^3 expected (initial + released - outflow)"));
   }
 
   template <class Scheme, class Observer>
@@ -143,27 +187,30 @@ class Simulation {
     const Output& out = scenario_.output;
     std::vector<double> times = out.times;
     if (times.empty() || times.back() < out.t_end) times.push_back(out.t_end);
-    std::size_t next = 0;
-    if (times[next] <= 0.0) observer.snapshot(t_, state_, tracers_), ++next;
-    watch_impact();
-    send_sample(observer);
-    double next_sample = out.series_interval;
+    if (!started_) {
+      started_ = true;
+      if (times[next_output_] <= 0.0) observer.snapshot(t_, state_, tracers_), ++next_output_;
+      watch_impact();
+      send_sample(observer);
+      next_sample_ = out.series_interval;
+      speed_ = scheme.measure(state_);
+    }
     const double dx = state_.dx;
-    scheme.measure(state_);
-    while (next < times.size()) {
-      const double target = times[next];
+    while (next_output_ < times.size()) {
+      const double target = times[next_output_];
       // the CFL speed includes the gate's state, which enters through the ghost cells
-      double speed = scheme.max_speed();
+      double speed = speed_;
       if (scenario_.boundary.upstream == BoundaryKind::inflow && gate_.open()) {
         const HydrographPoint g = gate_.at(t_);
         speed = std::max(speed, physics_.max_speed(g.depth, g.velocity));
       }
-      if (!std::isfinite(speed)) throw NumericalError(fault("a non-finite wave speed"));
+      if (!std::isfinite(speed)) throw NumericalError(fault(non_finite()));
       double dt = speed > 0.0 ? scenario_.numerics.cfl * dx / speed : target - t_;
       const bool lands = t_ + dt >= target * (1.0 - 1e-14) || dt >= target - t_;
       if (lands) dt = target - t_;
-      if (!(dt > 1e-14 * std::max(1.0, target)) && !lands)
-        throw NumericalError(fault("a time step collapsing to " + std::to_string(dt) + " s"));
+      if (!lands && !(dt >= scenario_.numerics.min_time_step))
+        throw NumericalError(fault("the time step " + number(dt) + " s is below numerics.min_time_step = " +
+                                   number(scenario_.numerics.min_time_step) + " s; " + fastest_wave()));
       const End up = end_for(scenario_.boundary.upstream, dt);
       const End down = end_for(scenario_.boundary.downstream, dt);
       const EndTransfer moved = scheme.step(state_, dt, up, down);
@@ -173,19 +220,53 @@ class Simulation {
       if (down.type == End::Type::outflow) outflow_ -= moved.downstream;
       t_ = lands ? target : t_ + dt;
       ++steps_;
+      speed_ = scheme.max_speed();
+      if (!std::isfinite(speed_)) throw NumericalError(fault(non_finite()));
       watch_impact();
-      if (lands) observer.snapshot(t_, state_, tracers_), ++next;
-      if (t_ >= next_sample || next == times.size()) {
+      if (lands) observer.snapshot(t_, state_, tracers_), ++next_output_;
+      if (t_ >= next_sample_ || next_output_ == times.size()) {
         send_sample(observer);
-        while (next_sample <= t_ && out.series_interval > 0.0) next_sample += out.series_interval;
+        while (next_sample_ <= t_ && out.series_interval > 0.0) next_sample_ += out.series_interval;
       }
       if (!observer.proceed(t_, steps_)) return false;
     }
     return true;
   }
 
+  static std::string number(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", v);
+    return buf;
+  }
+
   std::string fault(const std::string& what) const {
-    return "numerical fault at t = " + std::to_string(t_) + " s after " + std::to_string(steps_) + " steps: " + what;
+    return "numerical fault at t = " + number(t_) + " s (step " + std::to_string(steps_) + "): " + what;
+  }
+
+  std::string cell(int j) const {
+    return "cell " + std::to_string(j) + " (x = " + number(state_.centre(j)) + " m)";
+  }
+
+  /// The first cell whose depth or velocity is NaN or infinite.
+  std::string non_finite() const {
+    for (int j = 0; j < state_.cells; ++j) {
+      const int i = state_.first() + j;
+      if (!std::isfinite(state_.h[i])) return "h = " + number(state_.h[i]) + " m in " + cell(j);
+      if (!std::isfinite(state_.u[i])) return "u = " + number(state_.u[i]) + " m/s in " + cell(j);
+    }
+    return "the gate's wave speed is not finite";
+  }
+
+  /// Where the wave speed that set a collapsing step is.
+  std::string fastest_wave() const {
+    int fastest = 0;
+    for (int j = 1; j < state_.cells; ++j) {
+      const int i = state_.first() + j, k = state_.first() + fastest;
+      if (physics_.max_speed(state_.h[i], state_.u[i]) > physics_.max_speed(state_.h[k], state_.u[k])) fastest = j;
+    }
+    const int i = state_.first() + fastest;
+    return "the fastest wave |u| + sqrt(beta h) = " + number(physics_.max_speed(state_.h[i], state_.u[i])) +
+           " m/s (h = " + number(state_.h[i]) + " m, u = " + number(state_.u[i]) + " m/s) is in " + cell(fastest);
   }
 
   Scenario scenario_;
@@ -195,8 +276,13 @@ class Simulation {
   Gauge gauge_;
   Events events_;
   MaterialTracers tracers_;  // inactive unless inflow.materials is given
+  double initial_volume_ = 0.0;  // m^3
   double t_ = 0.0;
   long long steps_ = 0;
+  std::size_t next_output_ = 0;  // index of the next snapshot time
+  double next_sample_ = 0.0;     // s
+  double speed_ = 0.0;           // m/s, CFL speed of the current state
+  bool started_ = false;         // the t = 0 outputs are done
   double outflow_ = 0.0;  // m^2 (per unit width) that left through outflow ends
 };
 
@@ -204,8 +290,20 @@ class Simulation {
 struct Recorder {
   Result result;
   std::vector<Eigen::ArrayXd> h, u;
-
   std::vector<Eigen::ArrayXXd> strata;
+
+  Recorder() = default;
+  /// Continues recording after `so_far`, the result of a run stopped at a checkpoint.
+  explicit Recorder(Result so_far) : result(std::move(so_far)) {
+    const Eigen::Index layers = static_cast<Eigen::Index>(result.materials.size());
+    for (Eigen::Index k = 0; k < result.h.rows(); ++k) {
+      h.emplace_back(result.h.row(k).transpose());
+      u.emplace_back(result.u.row(k).transpose());
+      if (layers > 0) strata.emplace_back(result.strata.middleRows(k * layers, layers));
+    }
+    result.materials.clear();  // so_far() takes the arrays from h, u, strata and the names from sim
+    result.h.resize(0, 0), result.u.resize(0, 0), result.strata.resize(0, 0);
+  }
 
   void snapshot(double t, const State& w, const MaterialTracers& tracers) {
     result.time.push_back(t);
@@ -225,33 +323,70 @@ struct Recorder {
   }
   bool proceed(double, long long) { return true; }
 
-  Result finish(const Simulation& sim) {
+  /// The result recorded so far (the recorder can go on).
+  Result so_far(const Simulation& sim) const {
+    Result out = result;
     const int n = sim.state().cells;
-    result.x.resize(n);
-    for (int j = 0; j < n; ++j) result.x[j] = sim.state().centre(j);
-    result.h.resize(static_cast<Eigen::Index>(h.size()), n);
-    result.u.resize(static_cast<Eigen::Index>(u.size()), n);
-    for (std::size_t k = 0; k < h.size(); ++k) result.h.row(k) = h[k].transpose(), result.u.row(k) = u[k].transpose();
-    for (const auto& m : sim.materials()) result.materials.push_back(m.name);
-    const auto layers = static_cast<Eigen::Index>(result.materials.size());
-    result.strata.resize(static_cast<Eigen::Index>(strata.size()) * layers, n);
-    for (std::size_t k = 0; k < strata.size(); ++k) result.strata.middleRows(Eigen::Index(k) * layers, layers) = strata[k];
-    result.series.shock_speed = rate(result.series.time, result.series.shock);
-    result.events = sim.events();
-    result.steps = sim.steps();
-    return std::move(result);
+    out.x.resize(n);
+    for (int j = 0; j < n; ++j) out.x[j] = sim.state().centre(j);
+    out.h.resize(static_cast<Eigen::Index>(h.size()), n);
+    out.u.resize(static_cast<Eigen::Index>(u.size()), n);
+    for (std::size_t k = 0; k < h.size(); ++k) out.h.row(k) = h[k].transpose(), out.u.row(k) = u[k].transpose();
+    for (const auto& m : sim.materials()) out.materials.push_back(m.name);
+    const auto layers = static_cast<Eigen::Index>(out.materials.size());
+    out.strata.resize(static_cast<Eigen::Index>(strata.size()) * layers, n);
+    for (std::size_t k = 0; k < strata.size(); ++k) out.strata.middleRows(Eigen::Index(k) * layers, layers) = strata[k];
+    out.series.shock_speed = rate(out.series.time, out.series.shock);
+    out.events = sim.events();
+    out.steps = sim.steps();
+    return out;
   }
 };
 
-/// Runs a scenario to t_end and returns everything recorded; a numerical fault gives an incomplete
-/// result carrying the message. `progress` (optional) is called after every step; returning false stops.
+/// Periodic checkpoints (output.checkpoint_interval, output.checkpoint_steps): `write` receives the
+/// result so far and the state to continue from. No `write`: no checkpoints.
+struct Checkpoints {
+  std::function<void(Result, const ResumeState&)> write;
+  double interval = 0.0;   // s of wall-clock time; 0 = never
+  long long steps = 0;     // time steps; 0 = never
+
+  static Checkpoints from(const Output& out, std::function<void(Result, const ResumeState&)> write) {
+    return {std::move(write), out.checkpoint_interval, out.checkpoint_steps};
+  }
+};
+
+/// Runs a scenario to t_end (or on from a checkpoint, with `so_far` its result) and returns everything
+/// recorded; a numerical fault gives an incomplete result carrying the message. `progress` is called
+/// after every step; returning false stops the run (the result says "interrupted").
 template <class Progress>
-Result simulate(Simulation& sim, Progress&& progress) {
-  struct : Recorder {
-    std::remove_reference_t<Progress>* p;
-    bool proceed(double t, long long steps) { return (*p)(t, steps); }
-  } recorder;
-  recorder.p = &progress;
+Result simulate(Simulation& sim, Progress&& progress, const Checkpoints& checkpoints = {}, Result so_far = {}) {
+  using Clock = std::chrono::steady_clock;
+  struct Observer : Recorder {
+    using Recorder::Recorder;
+    std::remove_reference_t<Progress>* progress;
+    const Checkpoints* checkpoints;
+    const Simulation* sim;
+    Clock::time_point last = Clock::now();
+    long long last_steps = 0;
+    bool proceed(double t, long long steps) {
+      const Checkpoints& c = *checkpoints;
+      if (c.write && ((c.steps > 0 && steps - last_steps >= c.steps) ||
+                      (c.interval > 0.0 && Clock::now() - last >= std::chrono::duration<double>(c.interval)))) {
+        c.write(so_far(*sim), sim->resume_state());
+        last = Clock::now(), last_steps = steps;
+      }
+      return (*progress)(t, steps);
+    }
+  } recorder(std::move(so_far));
+  recorder.progress = &progress, recorder.checkpoints = &checkpoints, recorder.sim = &sim;
+  recorder.last_steps = sim.steps();
+  Provenance& provenance = recorder.result.provenance;
+  const bool resumed = !recorder.result.series.time.empty();
+  const std::string started = resumed ? provenance.started : utc_now();
+  const long long restarts = resumed ? provenance.restarts + 1 : 0;
+  provenance = this_build();
+  provenance.started = started, provenance.restarts = restarts;
+  recorder.result.message.clear();  // of the checkpoint
   try {
     recorder.result.complete = sim.run(recorder);
     if (!recorder.result.complete) recorder.result.message = "interrupted at t = " + std::to_string(sim.time()) + " s";
@@ -259,7 +394,8 @@ Result simulate(Simulation& sim, Progress&& progress) {
     recorder.result.complete = false;
     recorder.result.message = e.what();
   }
-  return recorder.finish(sim);
+  recorder.result.provenance.finished = utc_now();
+  return recorder.so_far(sim);
 }
 
 inline Result simulate(const Scenario& s) {

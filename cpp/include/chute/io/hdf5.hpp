@@ -6,9 +6,13 @@
 ///   /h, /u float64 (time, x)  row-major, scales attached
 ///   /series/time  float64 (time), dimension scale "time" of the group, units s
 ///   /series/<name>  float64 (time), units and long_name attributes, for each of series_columns()
-///   root attributes: scenario, chute_version, message (scalar variable-length UTF-8 strings),
+///   root attributes: scenario, message (scalar variable-length UTF-8 strings),
 ///                    steps, cells (int64), complete (int8, 0 or 1),
-///                    <name> (float64, NaN if it did not happen) for each of event_attributes()
+///                    <name> (float64, NaN if it did not happen) for each of event_attributes(),
+///                    provenance: chute_version, build_type, git_revision, compiler, host, started,
+///                    finished (strings, times UTC ISO 8601), restarts (int64)
+///   /resume  (checkpoints and interrupted runs only) the state to continue from: datasets h, m, u
+///            (padded cells), tracers (material, cell); attributes for each of resume_attributes()
 /// Not thread-safe: the serial HDF5 library must not be used from two threads at once.
 #pragma once
 
@@ -173,6 +177,29 @@ inline const std::vector<EventAttribute>& event_attributes() {
   return attrs;
 }
 
+/// Provenance string attributes in file order.
+inline const std::vector<std::pair<const char*, std::string Provenance::*>>& provenance_attributes() {
+  static const std::vector<std::pair<const char*, std::string Provenance::*>> attrs = {
+      {"chute_version", &Provenance::version}, {"build_type", &Provenance::build_type},
+      {"git_revision", &Provenance::git_revision}, {"compiler", &Provenance::compiler},
+      {"host", &Provenance::host}, {"started", &Provenance::started}, {"finished", &Provenance::finished}};
+  return attrs;
+}
+
+/// The scalars of the resume group: float64 members, then the int64 ones.
+inline const std::vector<std::pair<const char*, double ResumeState::*>>& resume_reals() {
+  static const std::vector<std::pair<const char*, double ResumeState::*>> attrs = {
+      {"time", &ResumeState::time},         {"next_sample", &ResumeState::next_sample},
+      {"speed", &ResumeState::speed},       {"released", &ResumeState::released},
+      {"outflow", &ResumeState::outflow},   {"initial_volume", &ResumeState::initial_volume}};
+  return attrs;
+}
+inline const std::vector<std::pair<const char*, long long ResumeState::*>>& resume_counts() {
+  static const std::vector<std::pair<const char*, long long ResumeState::*>> attrs = {
+      {"steps", &ResumeState::steps}, {"next_output", &ResumeState::next_output}};
+  return attrs;
+}
+
 inline void validate(const Result& r) {
   const auto nt = Eigen::Index(r.time.size()), nx = r.x.size();
   if (r.h.rows() != nt || r.h.cols() != nx || r.u.rows() != nt || r.u.cols() != nx)
@@ -216,7 +243,30 @@ inline void write_strata(hid_t file, const Result& r, hid_t time_scale, hid_t x_
   check(H5DSattach_scale(d, x_scale, 2), "cannot attach 'x' to strata");
 }
 
-inline void write_contents(hid_t file, const Result& r, const std::string& version) {
+/// A float64 dataset of any rank without units (the resume group is for the program, not for people).
+inline void put_raw(hid_t loc, const char* name, const std::vector<hsize_t>& dims, const double* data) {
+  const std::string what = std::string("cannot write dataset 'resume/") + name + "'";
+  Handle space(H5Screate_simple(int(dims.size()), dims.data(), nullptr), H5Sclose, what);
+  Handle d(H5Dcreate2(loc, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose, what);
+  if (H5Sget_simple_extent_npoints(space) > 0) check(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), what);
+}
+
+inline void write_resume(hid_t file, const ResumeState& r) {
+  Handle g(H5Gcreate2(file, "resume", H5P_DEFAULT, ordered(H5P_GROUP_CREATE), H5P_DEFAULT), H5Gclose,
+           "cannot create group 'resume'");
+  for (const auto& [name, member] : resume_reals()) put_attr(g, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &(r.*member));
+  for (const auto& [name, member] : resume_counts()) put_attr(g, name, H5T_STD_I64LE, H5T_NATIVE_LLONG, &(r.*member));
+  for (const auto& e : event_attributes()) put_attr(g, e.name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &(r.events.*e.member));
+  const hsize_t n = hsize_t(r.h.size());
+  put_raw(g, "h", {n}, r.h.data());
+  put_raw(g, "m", {n}, r.m.data());
+  put_raw(g, "u", {n}, r.u.data());
+  using RowMajor = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const RowMajor tracers = r.tracers;
+  put_raw(g, "tracers", {hsize_t(tracers.rows()), hsize_t(tracers.cols())}, tracers.data());
+}
+
+inline void write_contents(hid_t file, const Result& r) {
   using RowMajor = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   const hsize_t nt = r.time.size(), nx = hsize_t(r.x.size()), ns = r.series.size();
   Handle x = put_dataset(file, "x", {nx}, r.x.data(), "m", "cell centre, along the bed from the gate");
@@ -246,13 +296,14 @@ inline void write_contents(hid_t file, const Result& r, const std::string& versi
   const long long cells = r.x.size();
   const signed char complete = r.complete ? 1 : 0;
   put_attr(file, "scenario", r.scenario_toml);
-  put_attr(file, "chute_version", version);
   put_attr(file, "steps", H5T_STD_I64LE, H5T_NATIVE_LLONG, &r.steps);
   put_attr(file, "cells", H5T_STD_I64LE, H5T_NATIVE_LLONG, &cells);
   put_attr(file, "complete", H5T_STD_I8LE, H5T_NATIVE_SCHAR, &complete);
   put_attr(file, "message", r.message);
   for (const auto& e : event_attributes())
     put_attr(file, e.name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &(r.events.*e.member));
+  for (const auto& [name, member] : provenance_attributes()) put_attr(file, name, r.provenance.*member);
+  put_attr(file, "restarts", H5T_STD_I64LE, H5T_NATIVE_LLONG, &r.provenance.restarts);
 }
 
 /// Why files cannot be created in the folder of `path`, or "" if they can.
@@ -385,7 +436,31 @@ inline Result read_contents(hid_t file) {
   r.steps = get_int(file, "steps");
   r.complete = get_int(file, "complete") != 0;
   for (const auto& e : event_attributes()) r.events.*e.member = get_double(file, e.name);
+  for (const auto& [name, member] : provenance_attributes())
+    if (H5Aexists(file, name) > 0) r.provenance.*member = get_string(file, name);
+  if (H5Aexists(file, "restarts") > 0) r.provenance.restarts = get_int(file, "restarts");
   return r;
+}
+
+inline ResumeState read_resume(hid_t file, const Result& r) {
+  if (H5Lexists(file, "resume", H5P_DEFAULT) <= 0)
+    throw std::runtime_error(std::string("it holds no state to continue from (only checkpoints and the output of "
+                                         "interrupted runs do; this one is ") +
+                             (r.complete ? "complete)" : "from a run stopped by: " + r.message + ")"));
+  Handle g(H5Gopen2(file, "resume", H5P_DEFAULT), H5Gclose, "cannot open group 'resume'");
+  ResumeState s;
+  for (const auto& [name, member] : resume_reals()) s.*member = get_double(g, name);
+  for (const auto& [name, member] : resume_counts()) s.*member = get_int(g, name);
+  for (const auto& e : event_attributes()) s.events.*e.member = get_double(g, e.name);
+  std::vector<hsize_t> dims;
+  for (auto [name, array] : {std::pair{"h", &s.h}, std::pair{"m", &s.m}, std::pair{"u", &s.u}}) {
+    const std::vector<double> v = get_dataset(g, std::string("resume/") + name, name, 1, dims);
+    *array = Eigen::Map<const Eigen::ArrayXd>(v.data(), Eigen::Index(v.size()));
+  }
+  const std::vector<double> q = get_dataset(g, "resume/tracers", "tracers", 2, dims);
+  using RowMajor = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  s.tracers = Eigen::Map<const RowMajor>(q.data(), Eigen::Index(dims[0]), Eigen::Index(dims[1]));
+  return s;
 }
 
 }  // namespace h5detail
@@ -399,8 +474,9 @@ inline void check_writable(const std::string& path) {
 }
 
 /// Write atomically: to "<path>.tmp-<pid>", then rename onto path. On failure the temporary
-/// is removed, `path` is untouched, and OutputError names the path and the problem.
-inline void write_result(const std::string& path, const Result& r, const std::string& chute_version) {
+/// is removed, `path` is untouched, and OutputError names the path and the problem. With `resume`,
+/// the file is also a checkpoint: read_checkpoint(path) continues the run.
+inline void write_result(const std::string& path, const Result& r, const ResumeState* resume = nullptr) {
   using namespace h5detail;
   const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
   try {
@@ -411,7 +487,8 @@ inline void write_result(const std::string& path, const Result& r, const std::st
       Handle fcpl = ordered(H5P_FILE_CREATE);
       Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT), H5Fclose,
                   "cannot create '" + tmp + "'");
-      write_contents(file, r, chute_version);
+      write_contents(file, r);
+      if (resume) write_resume(file, *resume);
       file.close("cannot finish '" + tmp + "'");
     }
     if (std::rename(tmp.c_str(), path.c_str()) != 0)
@@ -437,6 +514,21 @@ inline Result read_result(const std::string& path) {
   } catch (const std::exception& e) {
     throw OutputError("cannot read '" + path + "': " + e.what());
   }
+}
+
+/// Read a checkpoint (or the output of an interrupted run): the result so far and the state to continue
+/// from. OutputError if the file holds no such state or is not a result file.
+inline Checkpoint read_checkpoint(const std::string& path) {
+  using namespace h5detail;
+  Checkpoint c{read_result(path), {}};
+  try {
+    QuietErrors quiet;
+    Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "cannot open as HDF5");
+    c.resume = read_resume(file, c.result);
+  } catch (const std::exception& e) {
+    throw OutputError("cannot continue from '" + path + "': " + e.what());
+  }
+  return c;
 }
 
 }  // namespace chute

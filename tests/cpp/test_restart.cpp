@@ -1,0 +1,214 @@
+// Checkpoints and restart (simulation.hpp ResumeState, io/hdf5.hpp read_checkpoint): a run stopped
+// after any step and continued from its resume state, in memory or through a checkpoint file, gives
+// bitwise the result of the run never stopped; and numerical faults stop a run with a message that
+// names the time, the cell and the quantity, keeping the output so far.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "chute/chute.hpp"
+#include "chute/io/hdf5.hpp"
+
+using namespace chute;
+
+namespace {
+
+Scenario paper_case() {
+  Scenario s;  // the benchmark (defaults), coarse: 300 cells, 4 s
+  s.numerics.cells = 300;
+  s.output.t_end = 4.0;
+  s.output.times = {0.0, 0.5, 1.0, 2.0, 3.0};
+  return s;
+}
+
+/// Three materials through the gate (tracers and strata), superbee.
+Scenario stratified_case() {
+  Scenario s = paper_case();
+  s.inflow.materials = {{"first", 5.0}, {"second", 5.0}, {"third", 5.0}};
+  s.numerics.limiter = "superbee";
+  return s;
+}
+
+/// A dam break between two outflow ends, every step a series row.
+Scenario dam_break_case() {
+  Scenario s;
+  s.channel.slope = 10.0;
+  s.initial.kind = InitialKind::dam_break;
+  s.initial.depth_left = 0.1, s.initial.depth_right = 0.01;
+  s.boundary.upstream = BoundaryKind::outflow, s.boundary.downstream = BoundaryKind::outflow;
+  s.inflow.volume = 0.0;
+  s.numerics.cells = 200, s.numerics.limiter = "vanleer";
+  s.output.t_end = 0.6, s.output.times = {0.2, 0.4}, s.output.series_interval = 0.0;
+  return s;
+}
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+}
+bool same_bits(const Eigen::ArrayXXd& a, const Eigen::ArrayXXd& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         (a.size() == 0 || std::memcmp(a.data(), b.data(), std::size_t(a.size()) * sizeof(double)) == 0);
+}
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+void expect_identical(const Result& a, const Result& b) {
+  EXPECT_TRUE(a.complete && b.complete) << a.message << " / " << b.message;
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.time, b.time);
+  EXPECT_TRUE(same_bits(a.h, b.h));
+  EXPECT_TRUE(same_bits(a.u, b.u));
+  EXPECT_TRUE(same_bits(a.strata, b.strata));
+  EXPECT_EQ(a.materials, b.materials);
+  for (const auto& c : h5detail::series_columns()) EXPECT_TRUE(same_bits(a.series.*c.member, b.series.*c.member)) << c.name;
+  for (const auto& e : h5detail::event_attributes()) EXPECT_TRUE(same_bits(a.events.*e.member, b.events.*e.member)) << e.name;
+}
+
+/// Runs s, stopping after `stop_after` steps; returns the result so far and the state to go on from.
+Checkpoint stopped_run(const Scenario& s, long long stop_after) {
+  Simulation sim(s);
+  Result r = simulate(sim, [&](double, long long steps) { return steps < stop_after; });
+  EXPECT_FALSE(r.complete);
+  EXPECT_EQ(r.steps, stop_after);
+  EXPECT_NE(r.message.find("interrupted"), std::string::npos) << r.message;
+  return {std::move(r), sim.resume_state()};
+}
+
+Result resumed(const Scenario& s, Checkpoint c) {
+  Simulation sim(s, c.resume);
+  return simulate(sim, [](double, long long) { return true; }, {}, std::move(c.result));
+}
+
+
+}  // namespace
+
+// Stopped after a step of every kind (before the first snapshot, between snapshots, after the gate has
+// closed, every series row), continued in memory: the same bits as the run never stopped.
+TEST(Restart, InMemoryIsBitwiseTheUninterruptedRun) {
+  for (const Scenario& s : {paper_case(), stratified_case(), dam_break_case()}) {
+    const Result whole = simulate(s);
+    ASSERT_TRUE(whole.complete) << whole.message;
+    for (const long long stop : {1LL, whole.steps / 7, whole.steps / 2, whole.steps - 1}) {
+      SCOPED_TRACE("stopped after step " + std::to_string(stop) + " of " + std::to_string(whole.steps));
+      const Result again = resumed(s, stopped_run(s, stop));
+      expect_identical(whole, again);
+      EXPECT_EQ(again.provenance.restarts, 1);
+      EXPECT_TRUE(again.message.empty()) << again.message;
+    }
+  }
+}
+
+// Periodic checkpoints through HDF5 files: every checkpoint written continues to the same bits.
+TEST(Restart, ThroughCheckpointFilesIsBitwiseTheUninterruptedRun) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("chute-restart-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const Scenario s = stratified_case();
+  const Result whole = simulate(s);
+  Scenario with_checkpoints = s;
+  with_checkpoints.output.checkpoint_steps = whole.steps / 3;
+  std::vector<std::string> files;
+  const auto write = [&](Result so_far, const ResumeState& resume) {
+    files.push_back((dir / ("checkpoint-" + std::to_string(files.size()) + ".h5")).string());
+    write_result(files.back(), so_far, &resume);
+  };
+  Simulation sim(with_checkpoints);
+  const Result checked = simulate(sim, [](double, long long) { return true; },
+                                  Checkpoints::from(with_checkpoints.output, write));
+  expect_identical(whole, checked);  // writing checkpoints changes nothing
+  ASSERT_EQ(files.size(), 3u);
+  for (const std::string& file : files) {
+    SCOPED_TRACE(file);
+    Checkpoint c = read_checkpoint(file);
+    EXPECT_FALSE(c.result.complete);
+    EXPECT_GT(c.resume.steps, 0);
+    expect_identical(whole, resumed(with_checkpoints, std::move(c)));
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Restart, RefusesAStateThatDoesNotFitTheScenario) {
+  const Scenario s = paper_case();
+  Checkpoint c = stopped_run(s, 10);
+  Scenario finer = s;
+  finer.numerics.cells = 301;
+  EXPECT_THROW(Simulation(finer, c.resume), std::invalid_argument);
+  Scenario stratified = stratified_case();
+  EXPECT_THROW(Simulation(stratified, c.resume), std::invalid_argument);
+  c.resume.time = -1.0;
+  EXPECT_THROW(Simulation(s, c.resume), std::invalid_argument);
+}
+
+TEST(Restart, CompleteOutputIsNoCheckpoint) {
+  const std::string path = (std::filesystem::temp_directory_path() / "chute-complete.h5").string();
+  write_result(path, simulate(dam_break_case()));
+  try {
+    read_checkpoint(path);
+    FAIL() << "read a complete result as a checkpoint";
+  } catch (const OutputError& e) {
+    EXPECT_NE(std::string(e.what()).find("holds no state to continue from"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
+// --- numerical faults ---
+
+// A NaN in the state: the run stops after the step that met it, naming the cell and the quantity;
+// the snapshot and the series rows before it are kept.
+TEST(Faults, NaNInTheStateStopsTheRunNamingTheCell) {
+  Scenario s = dam_break_case();
+  s.output.times = {0.0, 0.2};
+  State w = initial_state(s);
+  w.h[State::ghosts + 120] = std::nan("");
+  Simulation sim(s, w);
+  const Result r = simulate(sim, [](double, long long) { return true; });
+  EXPECT_FALSE(r.complete);
+  EXPECT_EQ(r.steps, 1);
+  EXPECT_NE(r.message.find("numerical fault at t = "), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("(step 1)"), std::string::npos) << r.message;
+  EXPECT_TRUE(r.message.find("h = nan") != std::string::npos || r.message.find("u = nan") != std::string::npos)
+      << r.message;
+  const auto at = r.message.find("in cell ");
+  ASSERT_NE(at, std::string::npos) << r.message;
+  const int cell = std::stoi(r.message.substr(at + 8));
+  EXPECT_LE(std::abs(cell - 120), 3) << r.message;  // the NaN spreads one stencil per step
+  EXPECT_EQ(r.time, std::vector<double>{0.0});       // the t = 0 snapshot is kept
+  EXPECT_GE(r.series.size(), 1u);
+}
+
+TEST(Faults, InfiniteDepthStopsTheRun) {
+  Scenario s = dam_break_case();
+  State w = initial_state(s);
+  w.h[State::ghosts + 50] = INFINITY;
+  Simulation sim(s, w);
+  const Result r = simulate(sim, [](double, long long) { return true; });
+  EXPECT_FALSE(r.complete);
+  EXPECT_NE(r.message.find("numerical fault"), std::string::npos) << r.message;
+}
+
+TEST(Faults, CollapsingTimeStepNamesTheFastestWave) {
+  Scenario s = dam_break_case();
+  s.numerics.min_time_step = 1.0;  // s: the first CFL step (~1e-3 s) is below it
+  const Result r = simulate(s);
+  EXPECT_FALSE(r.complete);
+  EXPECT_EQ(r.steps, 0);
+  EXPECT_NE(r.message.find("is below numerics.min_time_step = 1 s"), std::string::npos) << r.message;
+  // the fastest wave of a dam break at rest is the deep side's sqrt(g cos(zeta) h): cell 0 on ties
+  EXPECT_NE(r.message.find("in cell 0 (x = 0.005 m)"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("h = 0.1 m"), std::string::npos) << r.message;
+}
+
+TEST(Faults, MassBalanceDriftPastTheToleranceStopsTheRun) {
+  Scenario s = paper_case();
+  s.numerics.mass_tolerance = 1e-300;  // round-off (~1e-16) is already past it
+  const Result r = simulate(s);
+  EXPECT_FALSE(r.complete);
+  EXPECT_NE(r.message.find("the mass balance drifted by"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("past numerics.mass_tolerance = 1e-300"), std::string::npos) << r.message;
+  // the default tolerance is far above round-off: the same run completes
+  s.numerics.mass_tolerance = Scenario{}.numerics.mass_tolerance;
+  EXPECT_TRUE(simulate(s).complete);
+}
