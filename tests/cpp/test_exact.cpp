@@ -269,3 +269,123 @@ TEST(StoppingLayer, DeceleratesUniformlyAndStops) {
   EXPECT_TRUE(std::isinf(steep.stop_time()));
   EXPECT_GT(steep.velocity(2.0), 1.0);
 }
+
+namespace {
+
+/// Residuals of eq. (1) with constant K and net acceleration a, by centred differences of an exact
+/// solution's point values: h_t + (h u)_x and u_t + u u_x + beta h_x - a, relative to the terms' size
+/// or, where the solution is uniform, to the typical sizes h_scale/t_scale and u_scale/t_scale.
+template <class Solution>
+std::pair<double, double> pde_residuals(const Solution& s, double beta, double a, double x, double t, double h_scale,
+                                        double u_scale, double t_scale, double eps = 1e-5) {
+  const State c = s.at(x, t), xp = s.at(x + eps, t), xm = s.at(x - eps, t), tp = s.at(x, t + eps), tm = s.at(x, t - eps);
+  const double ht = (tp.h - tm.h) / (2 * eps), ut = (tp.u - tm.u) / (2 * eps);
+  const double qx = (xp.h * xp.u - xm.h * xm.u) / (2 * eps), ux = (xp.u - xm.u) / (2 * eps), hx = (xp.h - xm.h) / (2 * eps);
+  const double mass_scale = std::abs(ht) + std::abs(qx) + h_scale / t_scale;
+  const double mom_scale = std::abs(ut) + std::abs(c.u * ux) + std::abs(beta * hx) + std::abs(a) + u_scale / t_scale;
+  return {std::abs(ht + qx) / mass_scale, std::abs(ut + c.u * ux + beta * hx - a) / mom_scale};
+}
+
+}  // namespace
+
+TEST(SimpleWave, SolvesTheEquationsAlongCharacteristicsBeforeBreaking) {
+  const double beta = 0.631 * g * std::cos(M_PI / 6), a = g * std::sin(M_PI / 6) - g * std::cos(M_PI / 6) * std::tan(22 * M_PI / 180);
+  const SimpleWave w{0.1, 0.1, 0.05, 0.3, beta, a};
+  const double tb = w.breaking_time();
+  EXPECT_NEAR(tb, 0.05 / (3 * std::sqrt(2.0) * std::exp(-0.5) * 0.1 * std::sqrt(beta * 0.1)), 1e-15);
+  for (double t : {0.0, 0.2 * tb, 0.5 * tb, 0.8 * tb})
+    for (double x = 0.1; x < 0.9; x += 0.0137) {
+      // the characteristic through (x, t) starts at its foot with c0 and is straight in the moving frame
+      const double xi = w.foot(x, t), c = w.c0(xi);
+      EXPECT_NEAR(xi + (3 * c - 2 * w.c_inf()) * t + 0.5 * a * t * t, x, 1e-13) << t << " " << x;
+      // 1-Riemann invariant u - a t - 2c uniform
+      const State s = w.at(x, t);
+      EXPECT_NEAR(s.u - a * t - 2 * std::sqrt(beta * s.h), -2 * w.c_inf(), 1e-13);
+      if (t > 0.0) {
+        const auto [mass, momentum] = pde_residuals(w, beta, a, x, t, 0.1, w.c_inf(), 0.05 / w.c_inf());
+        EXPECT_LT(mass, 1e-6) << t << " " << x;
+        EXPECT_LT(momentum, 1e-6) << t << " " << x;
+      }
+    }
+  // cell averages: Gauss against a fine midpoint sum; the excess volume is carried unchanged
+  const double t = 0.8 * tb;
+  for (double x : {0.2, 0.31, 0.45}) {
+    double h = 0.0, m = 0.0;
+    const int n = 20000;
+    for (int i = 0; i < n; ++i) {
+      const State s = w.at(x + (i + 0.5) * 0.01 / n, t);
+      h += s.h / n, m += s.h * s.u / n;
+    }
+    EXPECT_NEAR(w.cell_average_h(x, x + 0.01, t), h, 1e-12);
+    EXPECT_NEAR(w.cell_average_m(x, x + 0.01, t), m, 1e-12);
+  }
+  auto volume = [&](double tt) {
+    double v = 0.0;
+    for (int i = 0; i < 4000; ++i) v += (w.cell_average_h(-1.0 + i * 5e-4, -1.0 + (i + 1) * 5e-4, tt) - 0.1) * 5e-4;
+    return v;
+  };
+  EXPECT_NEAR(volume(t), volume(0.0), 1e-12);
+}
+
+TEST(ParabolicCap, SpreadingSolvesTheOdeAndTheEquations) {
+  const double zeta = M_PI / 6, delta = 22 * M_PI / 180;
+  const double beta = 0.631 * g * std::cos(zeta), a = g * std::sin(zeta) - g * std::cos(zeta) * std::tan(delta);
+  const ParabolicCap cap{0.05, 0.25, 0.4, 1.5, beta, a};
+  // (E18) by an independent route: RK4 on Lddot = 2 beta h0 L0 / L^2 from rest, dt = 1e-5
+  double L = cap.L0, v = 0.0, t = 0.0;
+  const double C = 2 * beta * cap.h0 * cap.L0, dt = 1e-5;
+  auto acc = [C](double l) { return C / (l * l); };
+  for (int k = 0; k < 40000; ++k) {
+    const double k1x = v, k1v = acc(L), k2x = v + 0.5 * dt * k1v, k2v = acc(L + 0.5 * dt * k1x);
+    const double k3x = v + 0.5 * dt * k2v, k3v = acc(L + 0.5 * dt * k2x), k4x = v + dt * k3v, k4v = acc(L + dt * k3x);
+    L += dt / 6 * (k1x + 2 * k2x + 2 * k3x + k4x), v += dt / 6 * (k1v + 2 * k2v + 2 * k3v + k4v), t += dt;
+    if (k % 10000 == 9999) {
+      EXPECT_NEAR(cap.half_length(t), L, 1e-12) << t;
+      EXPECT_NEAR(cap.spreading_rate(t), v, 1e-12) << t;
+    }
+  }
+  EXPECT_LT(cap.spreading_rate(100.0), 2 * cap.c0());
+  EXPECT_GT(cap.spreading_rate(100.0), 0.998 * 2 * cap.c0());
+  EXPECT_EQ(cap.half_length(0.0), cap.L0);
+  // the PDE, mass and the moving centre; u > 0 on the support, so sgn(u) = 1 and (E15) holds
+  for (double tt : {0.1, 0.25, 0.4}) {
+    EXPECT_GT(cap.min_velocity(tt), 0.0);
+    const double xc = cap.centre(tt), Lt = cap.half_length(tt);
+    for (double xi : {-0.9, -0.5, -0.1, 0.0, 0.3, 0.7, 0.95}) {
+      const auto [mass, momentum] = pde_residuals(cap, beta, a, xc + xi * Lt, tt, cap.h0, cap.c0(), cap.L0 / cap.c0());
+      EXPECT_LT(mass, 1e-6) << tt << " " << xi;
+      EXPECT_LT(momentum, 1e-6) << tt << " " << xi;
+    }
+    double volume = 0.0, momentum = 0.0;
+    for (int i = 0; i < 997; ++i) {
+      const double lo = xc - 1.2 * Lt + i * 2.4 * Lt / 997, hi = lo + 2.4 * Lt / 997;
+      volume += cap.cell_average_h(lo, hi, tt) * (hi - lo), momentum += cap.cell_average_m(lo, hi, tt) * (hi - lo);
+    }
+    EXPECT_LT(rel(volume, 4.0 / 3.0 * cap.h0 * cap.L0), 1e-13) << tt;
+    EXPECT_LT(rel(momentum, volume * cap.centre_velocity(tt)), 1e-12) << tt;  // u is linear, odd about x_c
+    // cell averages against a midpoint sum, a cell across the rear edge included
+    for (double lo : {xc - Lt - 0.004, xc - 0.3 * Lt, xc + 0.8 * Lt}) {
+      double h = 0.0, m = 0.0;
+      for (int i = 0; i < 100000; ++i) {
+        const State s = cap.at(lo + (i + 0.5) * 0.01 / 100000, tt);
+        h += s.h / 100000, m += s.h * s.u / 100000;
+      }
+      EXPECT_NEAR(cap.cell_average_h(lo, lo + 0.01, tt), h, 1e-9);
+      EXPECT_NEAR(cap.cell_average_m(lo, lo + 0.01, tt), m, 1e-9);
+    }
+  }
+}
+
+TEST(ReflectedBore, FluxFormWithAKJumpDiffersFromOneKInsideTheJump) {
+  const double h1 = 0.03, u1 = 1.5, beta_act = 0.631 * g, beta_pass = 3.056 * g;
+  // the same K on both sides: (E20) is (E10)
+  EXPECT_LT(rel(flux_form_heap_depth(h1, u1, beta_pass, beta_pass), ReflectedBore(h1, u1, beta_pass).heap_depth()), 1e-12);
+  const double h2 = flux_form_heap_depth(h1, u1, beta_act, beta_pass);
+  const double s = -h1 * u1 / (h2 - h1);
+  EXPECT_LT(std::abs(-s * h1 * u1 - (0.5 * beta_pass * h2 * h2 - h1 * u1 * u1 - 0.5 * beta_act * h1 * h1)) / (beta_pass * h2 * h2), 1e-13);
+  // the flux form's smaller upstream pressure (K_act) pushes less momentum into the jump: a lower heap
+  const double one_k = ReflectedBore(h1, u1, beta_pass).heap_depth();
+  EXPECT_LT(h2, 0.97 * one_k);
+  std::printf("[ K jump ] h1 %.3f u1 %.2f: heap %.5f (one K, passive, inside the jump) vs %.5f (flux form), %+.2f %%\n", h1,
+              u1, one_k, h2, 100 * (h2 / one_k - 1));
+}

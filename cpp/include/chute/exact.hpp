@@ -238,4 +238,161 @@ struct StoppingLayer {
   }
 };
 
+/// A smooth simple wave on a wet bed before it breaks, for the observed order of accuracy: in the
+/// frame x' = x - a t^2/2, u' = u - a t of a layer whose every particle feels the same net
+/// acceleration a (slope without friction, or with Coulomb friction while u > 0 everywhere, (E15)
+/// below), eq. (1) with constant K is homogeneous. If the 1-Riemann invariant u' - 2c is uniform,
+/// u' = 2 (c - c_inf), the solution is a 2-simple wave: c = sqrt(beta h) is constant along the
+/// straight characteristics dx'/dt = u' + c = 3c - 2 c_inf [L], so with c(x, 0) = c0(x)
+///   x = a t^2/2 + xi + (3 c0(xi) - 2 c_inf) t,   c(x, t) = c0(xi),   u = 2 (c - c_inf) + a t.   (E14)
+/// Here c0(x) = c_inf (1 + A exp(-((x - X0)/w)^2)) (a hump of depth on a layer h_inf = c_inf^2/beta).
+/// The map xi -> x is monotone until the characteristics cross, at
+///   t_break = 1 / (3 max|c0'|) = w / (3 sqrt(2) e^(-1/2) A c_inf).
+struct SimpleWave {
+  double h_inf;      // m, depth far from the hump
+  double amplitude;  // A, relative rise of c at the crest (> 0)
+  double width;      // m, w
+  double crest;      // m, X0 at t = 0
+  double beta;       // m/s^2, K g cos(zeta)
+  double accel = 0;  // m/s^2, net acceleration a
+
+  double c_inf() const { return std::sqrt(beta * h_inf); }
+  double breaking_time() const { return width / (3.0 * std::sqrt(2.0) * std::exp(-0.5) * amplitude * c_inf()); }
+  double c0(double xi) const { return c_inf() * (1.0 + amplitude * bump(xi)); }
+
+  /// The foot xi of the characteristic through (x, t): root of (E14), increasing in xi for
+  /// t < t_break, bracketed by xi = x' - (3 c_max - 2 c_inf) t and x' - c_inf t.
+  double foot(double x, double t) const {
+    const double xs = x - 0.5 * accel * t * t, ci = c_inf();
+    auto fdf = [&](double xi) {
+      const double s = (xi - crest) / width;
+      return std::make_pair(xi + (3.0 * c0(xi) - 2.0 * ci) * t - xs, 1.0 - 6.0 * ci * amplitude * bump(xi) * s / width * t);
+    };
+    const double lo = xs - (1.0 + 3.0 * amplitude) * ci * t - 1e-12, hi = xs - ci * t + 1e-12;
+    return t > 0.0 ? detail::bracketed_newton(fdf, lo, hi, 0.5 * (lo + hi)) : xs;
+  }
+  State at(double x, double t) const {
+    const double c = c0(foot(x, t));
+    return {c * c / beta, 2.0 * (c - c_inf()) + accel * t};
+  }
+  /// Cell averages by 5-point Gauss-Legendre quadrature (error ~ dx^10 |d^10 h|, far below the
+  /// scheme's on any grid used).
+  double cell_average_h(double a, double b, double t) const { return gauss(a, b, t).first; }
+  double cell_average_m(double a, double b, double t) const { return gauss(a, b, t).second; }
+
+ private:
+  double bump(double xi) const {
+    const double s = (xi - crest) / width;
+    return std::exp(-s * s);
+  }
+  std::pair<double, double> gauss(double a, double b, double t) const {
+    static constexpr double node[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831, 0.9061798459386640};
+    static constexpr double weight[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665,
+                                         0.2369268850561891};
+    double h = 0.0, m = 0.0;
+    for (int k = 0; k < 5; ++k) {
+      const State s = at(0.5 * (a + b) + 0.5 * (b - a) * node[k], t);
+      h += 0.5 * weight[k] * s.h, m += 0.5 * weight[k] * s.h * s.u;
+    }
+    return {h, m};
+  }
+};
+
+/// The one-dimensional parabolic cap (Savage & Hutter 1989, their similarity solution reduced to
+/// one space dimension): a finite mass of constant K sliding down a slope zeta with Coulomb
+/// friction, smooth inside its support and spreading under its own pressure. While every
+/// particle moves downslope (u > 0, so the friction is g cos(zeta) tan(delta) against +x
+/// everywhere), each feels the same net acceleration
+///   a = g sin(zeta) - g cos(zeta) tan(delta)                                           (E15)
+/// and in the frame X = x - x_c(t), x_c = x0 + v0 t + a t^2 / 2, eq. (1) becomes the frictionless
+///   h_t + (h u')_X = 0,   u'_t + u' u'_X + beta h_X = 0,   beta = K g cos(zeta).
+/// Ansatz h = H(t) (1 - X^2/L^2) on |X| < L(t), u' = X Ldot/L:
+///   mass:      (Hdot + H Ldot/L)(1 - X^2/L^2) = 0             =>  H L = h0 L0,          (E16)
+///   momentum:  X Lddot/L - 2 beta H X/L^2 = 0                 =>  Lddot L^2 = 2 beta h0 L0. (E17)
+/// From rest (Ldot(0) = 0) the energy integral Ldot^2 = 4 c0^2 (1 - L0/L), c0 = sqrt(beta h0),
+/// integrates with L = L0 cosh^2(theta):
+///   t = L0/(2 c0) (theta + sinh(theta) cosh(theta)),   L = L0 cosh^2(theta),
+///   Ldot = 2 c0 tanh(theta)                                                            (E18)
+/// (the spreading rate tends to 2 c0, the dry-front speed of a dam break). The solution holds with
+/// Coulomb friction while the rear edge moves downslope, min_velocity(t) = v0 + a t - Ldot > 0; without
+/// friction (a = g sin(zeta)) for all t. The depth has a kink at the two dry edges |X| = L.
+struct ParabolicCap {
+  double h0;     // m, initial depth at the centre
+  double L0;     // m, initial half-length
+  double x0;     // m, initial centre
+  double v0;     // m/s, initial velocity (uniform)
+  double beta;   // m/s^2, K g cos(zeta)
+  double accel;  // m/s^2, net acceleration (E15)
+
+  double c0() const { return std::sqrt(beta * h0); }
+  /// theta of (E18), the root of theta + sinh(theta) cosh(theta) = 2 c0 t / L0 (increasing in theta;
+  /// bracketed by 0 and asinh(4 c0 t / L0) / 2, where the sinh cosh term alone reaches the target).
+  double theta(double t) const {
+    const double target = 2.0 * c0() * std::max(t, 0.0) / L0;
+    if (target == 0.0) return 0.0;
+    auto fdf = [target](double th) {
+      return std::make_pair(th + 0.5 * std::sinh(2.0 * th) - target, 1.0 + std::cosh(2.0 * th));
+    };
+    const double hi = 0.5 * std::asinh(2.0 * target);
+    return detail::bracketed_newton(fdf, 0.0, hi, 0.5 * hi);
+  }
+  double half_length(double t) const { return L0 * std::pow(std::cosh(theta(t)), 2); }
+  double spreading_rate(double t) const { return 2.0 * c0() * std::tanh(theta(t)); }
+  double centre(double t) const { return x0 + t * (v0 + 0.5 * accel * t); }
+  double centre_velocity(double t) const { return v0 + accel * t; }
+  double centre_depth(double t) const { return h0 * L0 / half_length(t); }
+  double min_velocity(double t) const { return centre_velocity(t) - spreading_rate(t); }
+
+  State at(double x, double t) const {
+    const double L = half_length(t), xi = (x - centre(t)) / L;
+    if (std::abs(xi) >= 1.0) return {0.0, 0.0};
+    return {centre_depth(t) * (1.0 - xi * xi), centre_velocity(t) + xi * spreading_rate(t)};
+  }
+
+  /// Exact cell averages of h and h u over [a, b] at t. With xi = X/L over the wet part [p, q]
+  /// (d = q - p, factored so that short pieces lose nothing to cancellation):
+  ///   int h dx   = H L d (1 - (p^2 + p q + q^2)/3),
+  ///   int h u dx = H L d [v_c (1 - (p^2 + p q + q^2)/3) + Ldot (p + q)(1/2 - (p^2 + q^2)/4)].   (E19)
+  double cell_average_h(double a, double b, double t) const { return average(a, b, t).first; }
+  double cell_average_m(double a, double b, double t) const { return average(a, b, t).second; }
+
+ private:
+  std::pair<double, double> average(double a, double b, double t) const {
+    if (!(b > a)) {
+      const State s = at(a, t);
+      return {s.h, s.h * s.u};
+    }
+    const double L = half_length(t), xc = centre(t);
+    const double p = std::clamp((a - xc) / L, -1.0, 1.0), q = std::clamp((b - xc) / L, -1.0, 1.0);
+    const double d = q - p;
+    if (d <= 0.0) return {0.0, 0.0};
+    const double HL = centre_depth(t) * L, shape = 1.0 - (p * p + p * q + q * q) / 3.0;
+    const double mass = HL * d * shape;
+    const double mom = HL * d * (centre_velocity(t) * shape + spreading_rate(t) * (p + q) * (0.5 - 0.25 * (p * p + q * q)));
+    return {mass / (b - a), mom / (b - a)};
+  }
+};
+
+/// For contrast with ReflectedBore (E8-E12): the jump relation the paper's FLUX form
+/// d/dx(h u^2 + K g cos(zeta) h^2/2) would give if K jumps from beta_up/(g cos zeta) in the stream
+/// to beta_heap/(g cos zeta) in the heap, K taken from each side's own state:
+///   s (0 - h1 u1) = beta_heap h2^2 / 2 - h1 u1^2 - beta_up h1^2 / 2,  s = -h1 u1 / (h2 - h1), i.e.
+///   g(h2) = h1 u1^2 h2 / (h2 - h1) - (beta_heap h2^2 - beta_up h1^2) / 2 = 0.          (E20)
+/// g decreases from +infinity (h2 -> h1+) to -infinity, so the root h2 > h1 is unique. chute's scheme
+/// uses the Savage-Hutter form K d(g cos(zeta) h^2/2)/dx with one K per control volume: inside a
+/// compressive jump K is passive throughout, and the jump obeys (E10) with beta_heap whatever K the
+/// stream has (tests/cpp/test_verification.cpp measures which relation the scheme follows).
+inline double flux_form_heap_depth(double h1, double u1, double beta_up, double beta_heap) {
+  if (!(h1 > 0.0 && u1 > 0.0 && beta_up > 0.0 && beta_heap > 0.0))
+    throw std::invalid_argument("flux_form_heap_depth: need h1, u1, beta_up, beta_heap > 0");
+  auto fdf = [=](double h2) {
+    const double d = h2 - h1;
+    return std::make_pair(h1 * u1 * u1 * h2 / d - 0.5 * (beta_heap * h2 * h2 - beta_up * h1 * h1),
+                          -h1 * h1 * u1 * u1 / (d * d) - beta_heap * h2);
+  };
+  double hi = 2.0 * h1;
+  while (fdf(hi).first > 0.0) hi *= 2.0;
+  return detail::bracketed_newton(fdf, h1 * (1.0 + 1e-12), hi, 0.5 * (h1 + hi));
+}
+
 }  // namespace chute::exact
