@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -74,25 +75,30 @@ int check(const std::string& path, const std::vector<std::string>& overrides, bo
   return 0;
 }
 
-/// Runs the scenario `repeat` times and reports the median wall time and cell-steps per second.
+/// Runs the scenario `repeat` times and reports the median wall and CPU times and cell-steps per second.
 int bench(const std::string& path, const std::vector<std::string>& overrides, int repeat) {
   const chute::Scenario s = read_scenario(path, overrides);
-  std::vector<double> seconds;
+  std::vector<double> seconds, cpu;
   long long steps = 0;
   for (int r = 0; r < repeat; ++r) {
     chute::Simulation sim(s);
     const auto start = Clock::now();
+    const std::clock_t cpu_start = std::clock();  // process CPU time: robust on a shared machine
     const chute::Result result = chute::simulate(sim, [](double, long long) { return true; });
+    cpu.push_back(double(std::clock() - cpu_start) / CLOCKS_PER_SEC);
     seconds.push_back(std::chrono::duration<double>(Clock::now() - start).count());
     steps = result.steps;
   }
   std::sort(seconds.begin(), seconds.end());
-  const double median = seconds[seconds.size() / 2];
+  std::sort(cpu.begin(), cpu.end());
+  const double median = seconds[seconds.size() / 2], cpu_median = cpu[cpu.size() / 2];
   const double cell_steps = double(steps) * s.numerics.cells;
   std::printf("scenario      %s\nlimiter       %s\ncells         %d\nsteps         %lld\ncell-steps    %.3e\n",
               path.empty() ? "<defaults>" : path.c_str(), s.numerics.limiter.c_str(), s.numerics.cells, steps, cell_steps);
   std::printf("wall time     median %.3f s of %d runs (min %.3f, max %.3f)\nthroughput    %.1f M cell-steps/s (median)\n",
               median, repeat, seconds.front(), seconds.back(), cell_steps / median / 1e6);
+  std::printf("cpu time      median %.3f s of %d runs (min %.3f, max %.3f)\ncpu rate      %.1f M cell-steps per CPU second\n",
+              cpu_median, repeat, cpu.front(), cpu.back(), cell_steps / cpu_median / 1e6);
   return 0;
 }
 
