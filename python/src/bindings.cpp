@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "chute/chute.hpp"
+#include "chute/exact.hpp"
 #include "chute/io/hdf5.hpp"
 #include "chute/io/scenario_toml.hpp"
 
@@ -178,6 +179,22 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("internal_friction"), py::arg("bed_friction"),
       "Savage-Hutter (K_act, K_pass) for friction angles phi, delta in degrees; ValueError if delta > phi.");
+  m.def(
+      "dam_break_cell_averages",
+      [](double h_left, double h_right, double beta, double x0, const Array& edges, double t) {
+        // Stoker (wet) / Ritter (dry) dam break on a flat frictionless bed, exact.hpp; for L1 errors
+        if (edges.ndim() != 1 || edges.size() < 2) throw py::value_error("edges must be 1-D with at least 2 values");
+        const chute::exact::DamBreak d(h_left, h_right, beta, x0);
+        const py::ssize_t n = edges.size() - 1;
+        py::array_t<double> h(n), m(n);
+        const double* e = edges.data();
+        for (py::ssize_t j = 0; j < n; ++j)
+          h.mutable_data()[j] = d.cell_average_h(e[j], e[j + 1], t), m.mutable_data()[j] = d.cell_average_m(e[j], e[j + 1], t);
+        return py::make_tuple(h, m);
+      },
+      py::arg("h_left"), py::arg("h_right"), py::arg("beta"), py::arg("x0"), py::arg("edges"), py::arg("t"),
+      "Exact cell averages (h, h u) over [edges[j], edges[j+1]] at time t of the dam break h_left | h_right\n"
+      "at rest at x0 (Stoker, wet; Ritter, h_right = 0), beta = K g cos(zeta). ValueError unless h_left > h_right >= 0.");
   m.def("run", &run, py::arg("text"), py::arg("source") = "<scenario>",
         py::arg("overrides") = std::vector<std::string>{}, py::arg("h") = py::none(), py::arg("u") = py::none(),
         "Run a scenario given as for parse_scenario (optionally from initial cell arrays h in m, u in m/s);\n"

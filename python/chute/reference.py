@@ -1,0 +1,367 @@
+"""A plain-numpy reference of chute's NOC scheme: readable, slow, and the same algorithm as the C++.
+
+This module re-implements, with numpy arrays and no C++, one time step of
+``cpp/include/chute/central_scheme.hpp`` and the time loop of ``simulation.hpp``: the non-oscillatory
+central scheme of Nessyahu & Tadmor (1990) in the non-staggered form of Jiang et al. (1998), as used
+for avalanches by Tai et al. (2002) and Pudasaini & Kroener (2008, sec. II) for
+
+    dh/dt + d(hu)/dx = 0,
+    d(hu)/dt + d(hu^2)/dx + K d(g cos(zeta) h^2 / 2)/dx = h (g sin(zeta) - g cos(zeta) tan(delta) sgn u)
+
+(paper eq. 1; K active where the flow extends, passive otherwise; docs/physics.md). The steps, in the
+order of ``CentralScheme::step``:
+
+1. ghost cells (three per end): a wall mirrors the state, outflow copies the last cell;
+2. predictor: limited differences w'_j = L(w_j - w_j-1, w_j+1 - w_j) and the half-step values
+   w_j^{n+1/2} = w_j - (lambda/2) A(w_j) w'_j + (dt/2) s, A = [[0, 1], [beta h - u^2, 2u]], Coulomb
+   friction as a projection; the static hold of every interface between two cells at rest;
+3. staggered corrector on [x_j, x_j+1]: the average of the reconstruction minus the flux difference
+   at the half step, the pressure with one K per control volume, gravity, friction over dt;
+4. projection back to the cell centres (depth in flux form through x_j+1/2, momentum averaged);
+   positivity repair of the staggered and of the final depths by scaling outgoing fluxes;
+5. the CFL step dt = C dx / max(|u| + sqrt(K_max g cos(zeta) h)), the speed after a step taken with
+   a single-precision square root as in the C++, landing exactly on each output time.
+
+Every expression keeps the C++'s order of floating-point operations, so that the two agree to
+round-off (``tests/python/test_reference.py`` checks it; ``chute bench`` times them side by side).
+
+Not included: the silo gate (``boundary.upstream = "inflow"``: use the C++), the tracers of
+``inflow.materials``, the series diagnostics, and the numerical-fault checks beyond a non-finite speed.
+Usage::
+
+    import chute
+    from chute import reference
+    sc = chute.Scenario.from_toml("scenarios/dam_break.toml").with_values({"numerics.cells": 200})
+    x, h, u, steps = reference.run(sc)          # the state at output.t_end
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["Physics", "LIMITERS", "NocReference", "run"]
+
+GHOSTS = 3  # the NOC stencil reaches three cells beyond an end (state.hpp)
+
+
+# --- limiters (limiters.hpp): limited difference from the backward a and forward b differences ---
+
+def _same_sign(a, b):
+    """(sgn a + sgn b) / 2: 1, -1, or 0 when a and b disagree."""
+    return np.copysign(0.5, a) + np.copysign(0.5, b)
+
+
+def minmod(a, b):
+    return _same_sign(a, b) * np.minimum(np.abs(a), np.abs(b))
+
+
+def woodward(a, b):  # monotonized central: minmod(2a, (a + b)/2, 2b)
+    return _same_sign(a, b) * np.minimum(2.0 * np.minimum(np.abs(a), np.abs(b)), 0.5 * np.abs(a + b))
+
+
+def superbee(a, b):
+    p, q = np.abs(a), np.abs(b)
+    return _same_sign(a, b) * np.maximum(np.minimum(2.0 * p, q), np.minimum(p, 2.0 * q))
+
+
+def vanleer(a, b):
+    ab = a * b
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(ab > 0.0, 2.0 * ab / (a + b), 0.0)
+
+
+LIMITERS = {"minmod": minmod, "woodward": woodward, "superbee": superbee, "vanleer": vanleer}
+
+
+def _friction(m_trial, impulse):
+    """Coulomb friction as a projection: |m| reduced by the impulse bound, never reversed."""
+    return np.copysign(np.maximum(np.abs(m_trial) - impulse, 0.0), m_trial)
+
+
+# --- point physics (savage_hutter.hpp) ---
+
+@dataclass(frozen=True)
+class Physics:
+    k_active: float
+    k_passive: float
+    g_normal: float      # m/s^2, g cos(zeta)
+    g_along: float       # m/s^2, g sin(zeta), 0 without net driving
+    friction: float      # m/s^2, g cos(zeta) tan(delta), 0 without Coulomb friction
+    h_dry: float         # m
+    active_strain: float  # 1/s
+
+    @classmethod
+    def from_scenario(cls, d: dict) -> Physics:
+        """``d``: the scenario as nested dicts (Scenario.to_dict()); as SavageHutter::from."""
+        ph, mat = d["physics"], d["material"]
+        radians = lambda deg: deg * math.pi / 180.0  # noqa: E731
+        zeta, g = radians(d["channel"]["slope"]), ph["gravity"]
+        model = ph["earth_pressure"]
+        if model == "savage-hutter":  # K_act/pass = 2 sec^2(phi) (1 -/+ sqrt(1 - cos^2 phi sec^2 delta)) - 1
+            phi, delta = radians(mat["internal_friction"]), radians(mat["bed_friction"])
+            c = math.cos(phi) / math.cos(delta)
+            root = math.sqrt(max(1.0 - c * c, 0.0))
+            sec2 = 1.0 / (math.cos(phi) * math.cos(phi))
+            k_act, k_pass = 2.0 * sec2 * (1.0 - root) - 1.0, 2.0 * sec2 * (1.0 + root) - 1.0
+        elif model == "hydrostatic":
+            k_act = k_pass = 1.0
+        else:  # a number: a fixed K
+            k_act = k_pass = float(model)
+        g_along = friction = 0.0
+        if ph["net_driving"]:
+            g_along = g * math.sin(zeta)
+            if ph["friction"] == "coulomb":
+                friction = g * math.cos(zeta) * math.tan(radians(mat["bed_friction"]))
+        return cls(k_act, k_pass, g * math.cos(zeta), g_along, friction, d["numerics"]["dry_depth"],
+                   ph["active_strain_rate"])
+
+
+class NocReference:
+    """One NOC time step on padded arrays h, m, u (cell j at index GHOSTS + j), as CentralScheme::step.
+
+    The work arrays persist between steps, as the C++ members do (a few entries at the very ends are
+    never written and stay zero)."""
+
+    def __init__(self, physics: Physics, cells: int, dx: float, limiter: str, upstream: str, downstream: str):
+        if upstream not in ("wall", "outflow") or downstream not in ("wall", "outflow"):
+            raise NotImplementedError("the reference has walls and outflow ends only (no silo gate)")
+        self.sh, self.n, self.dx, self.slope = physics, cells, dx, LIMITERS[limiter]
+        self.upstream, self.downstream = upstream, downstream
+        p = cells + 2 * GHOSTS
+        for name in ("dh", "dm", "hp", "up", "flux", "hs", "ms", "dhs", "dms", "phi", "held"):
+            setattr(self, name, np.zeros(p))
+        self.beta_active = physics.k_active * physics.g_normal
+        self.beta_passive = physics.k_passive * physics.g_normal
+
+    # 1. ghost cells (boundary.hpp, fill_ghosts)
+    def fill_ghosts(self, h, m, u):
+        g, end = GHOSTS, GHOSTS + self.n
+        for k in range(g):
+            lo, lo_in = g - 1 - k, (g + k if self.upstream == "wall" else g)
+            hi, hi_in = end + k, (end - 1 - k if self.downstream == "wall" else end - 1)
+            sign_lo = -1.0 if self.upstream == "wall" else 1.0
+            sign_hi = -1.0 if self.downstream == "wall" else 1.0
+            h[lo], m[lo], u[lo] = h[lo_in], sign_lo * m[lo_in], sign_lo * u[lo_in]
+            h[hi], m[hi], u[hi] = h[hi_in], sign_hi * m[hi_in], sign_hi * u[hi_in]
+
+    # 2. predictor, and the static hold of the interfaces x_{i+1/2}
+    def predictor(self, h, m, u, dt, lam):
+        sh, dx, L = self.sh, self.dx, self.slope
+        c, left, right = slice(1, -1), slice(0, -2), slice(2, None)  # cells i, i-1, i+1
+        # held at rest when, for some K in [K_act, K_pass], |g sin - K g cos dh/dx| <= g cos tan(delta)
+        act, pas = sh.k_active * sh.g_normal / dx, sh.k_passive * sh.g_normal / dx
+        rise = h[right] - h[c]
+        lo = sh.g_along - np.maximum(act * rise, pas * rise)
+        hi = sh.g_along - np.minimum(act * rise, pas * rise)
+        rest = (m[c] == 0.0) & (m[right] == 0.0)
+        dry = (h[c] <= sh.h_dry) & (h[right] <= sh.h_dry)
+        self.held[c] = np.where(rest & (dry | ((lo <= sh.friction) & (hi >= -sh.friction))), 1.0, 0.0)
+        # limited differences of the cell averages
+        self.dh[c] = L(h[c] - h[left], h[right] - h[c])
+        self.dm[c] = L(m[c] - m[left], m[right] - m[c])
+        dh, dm = self.dh[c], self.dm[c]
+        # K from the central velocity difference: active where u_i+1 - u_i-1 > 2 eps dx
+        beta = np.where(u[right] - u[left] > 2.0 * sh.active_strain * dx, self.beta_active, self.beta_passive)
+        # w^{n+1/2} = w - (lambda/2) A(w) w' + (dt/2) s, friction over dt/2
+        h_half = np.maximum(h[c] - 0.5 * lam * dm, 0.0)
+        m_trial = m[c] - 0.5 * lam * ((beta * h[c] - u[c] * u[c]) * dh + 2.0 * u[c] * dm) + 0.5 * dt * sh.g_along * h[c]
+        m_half = np.where(h_half > sh.h_dry, _friction(m_trial, 0.5 * dt * sh.friction * h[c]), 0.0)
+        self.hp[c] = h_half
+        self.up[c] = m_half / np.maximum(h_half, sh.h_dry)
+        self.flux[c] = lam * m_half  # mass through the centre x_i over the step, per dx
+
+    def hold_ends(self, m):
+        """A wall holds what it pushes into (CentralScheme::hold_ends)."""
+        sh = self.sh
+        for end, k, into in ((self.upstream, GHOSTS - 1, -1.0), (self.downstream, GHOSTS + self.n - 1, 1.0)):
+            if end == "wall":
+                self.held[k] = 1.0 if (m[k] == 0.0 and m[k + 1] == 0.0 and into * sh.g_along >= -sh.friction) else 0.0
+
+    def mirror_predicted(self, edge, outward):
+        for k in range(1, GHOSTS):
+            ghost, image = edge + outward * k, edge - outward * (k - 1)
+            self.hp[ghost], self.up[ghost], self.flux[ghost] = self.hp[image], -self.up[image], -self.flux[image]
+
+    def mirror_staggered(self, wall_cell, outward):
+        self.ms[wall_cell] = 0.0
+        ghost, image = wall_cell + outward, wall_cell - outward
+        self.hs[ghost], self.ms[ghost] = self.hs[image], -self.ms[image]
+
+    # 3. staggered corrector over [x_k, x_k+1], k = 1 .. n + 2 GHOSTS - 3
+    def staggered_depth(self, h, k):
+        k1 = slice(k.start + 1, k.stop + 1)
+        return 0.5 * (h[k] + h[k1]) + 0.125 * (self.dh[k] - self.dh[k1]) - (self.flux[k1] - self.flux[k])
+
+    def corrector(self, h, m, u, dt, lam):
+        sh = self.sh
+        k = slice(1, self.n + 2 * GHOSTS - 2)
+        k1 = slice(2, self.n + 2 * GHOSTS - 1)
+        hs = self.staggered_depth(h, k)
+        if np.any(hs < 0.0):
+            self.hs[k] = hs
+            self.keep_staggered_depth_positive(h, 1, self.n + 2 * GHOSTS - 2)
+            hs = self.staggered_depth(h, k)
+        self.hs[k] = hs
+        hp, up, flux, dm = self.hp, self.up, self.flux, self.dm
+        hbar = 0.5 * (hp[k] + hp[k1])
+        beta = np.where(u[k1] - u[k] > sh.active_strain * self.dx, self.beta_active, self.beta_passive)
+        # average of the reconstruction - advective flux difference - K g cos hbar dh + gravity
+        trial = (0.5 * (m[k] + m[k1]) + 0.125 * (dm[k] - dm[k1]) - (flux[k1] * up[k1] - flux[k] * up[k])
+                 - lam * beta * hbar * (hp[k1] - hp[k]) + dt * sh.g_along * hbar)
+        m_star = _friction(trial, dt * sh.friction * 0.5 * (hp[k] + hp[k1]))
+        self.ms[k] = np.where(np.maximum(hs, 0.0) > sh.h_dry, m_star, 0.0)
+
+    def keep_staggered_depth_positive(self, h, first, last):
+        """Scale the outgoing centre fluxes of a staggered cell that would go negative (sequential)."""
+        dh, flux, hs = self.dh, self.flux, self.hs
+        for _ in range(last - first + 1):
+            changed = False
+            for k in range(first, last):
+                if hs[k] >= 0.0:
+                    continue
+                content = 0.5 * (h[k] + h[k + 1]) + 0.125 * (dh[k] - dh[k + 1])
+                inflow = max(flux[k], 0.0) + max(-flux[k + 1], 0.0)
+                out = max(-flux[k], 0.0) + max(flux[k + 1], 0.0)
+                scale = min(max((max(content, 0.0) + inflow) / out, 0.0), 1.0) if out > 0.0 else 0.0
+                if flux[k] < 0.0:
+                    flux[k] *= scale
+                if flux[k + 1] > 0.0:
+                    flux[k + 1] *= scale
+                for j in range(max(first, k - 1), min(last - 1, k + 1) + 1):
+                    hs[j] = 0.5 * (h[j] + h[j + 1]) + 0.125 * (dh[j] - dh[j + 1]) - (flux[j + 1] - flux[j])
+                hs[k] = max(hs[k], 0.0)
+                changed = True
+            if not changed:
+                break
+
+    # 4. back to the cell centres
+    def project(self, h, m, u):
+        sh, L, g, n = self.sh, self.slope, GHOSTS, self.n
+        k, km, kp = slice(g - 1, g + n), slice(g - 2, g + n - 1), slice(g, g + n + 1)  # k, k-1, k+1
+        hs, ms = self.hs, self.ms
+        self.dhs[k] = L(hs[k] - hs[km], hs[kp] - hs[k])
+        self.dms[k] = L(ms[k] - ms[km], ms[kp] - ms[k])
+        # mass through x_{k+1/2}: right half of staggered cell k, less what was there, plus what left
+        # through the centre x_{k+1}
+        through = 0.5 * hs[k] + 0.125 * self.dhs[k] - (0.5 * h[kp] - 0.125 * self.dh[kp]) + self.flux[kp]
+        self.phi[k] = np.where(self.held[k] != 0.0, 0.0, through)
+        if self.upstream == "wall":
+            self.phi[g - 1] = 0.0
+        if self.downstream == "wall":
+            self.phi[g + n - 1] = 0.0
+        i, im = slice(g, g + n), slice(g - 1, g + n - 1)
+        h_new = h.copy()
+        h_new[i] = h[i] - (self.phi[i] - self.phi[im])
+        if np.any(h_new[i] < 0.0):
+            self.keep_depth_positive(h, h_new, g, g + n)
+        held = self.held
+        m_cell = np.where(held[im] * held[i] != 0.0, 0.0, 0.5 * (ms[im] + ms[i]) + 0.125 * (self.dms[im] - self.dms[i]))
+        m_new = np.zeros_like(m)
+        m_new[i] = np.where(h_new[i] > sh.h_dry, m_cell + 0.0, 0.0)  # + 0: no gate momentum
+        u[i] = m_new[i] / np.maximum(h_new[i], sh.h_dry)
+        # CFL speed |u| + sqrt(beta_max h), single-precision square root as in CentralScheme::commit
+        beta_max = max(sh.k_active, sh.k_passive) * sh.g_normal
+        c = np.sqrt((beta_max * h_new[i]).astype(np.float32)).astype(np.float64)
+        return h_new, m_new, float(np.max(np.abs(u[i]) + c))
+
+    def keep_depth_positive(self, h, h_new, first, end):
+        phi = self.phi
+        for _ in range(end - first + 1):
+            changed = False
+            for i in range(first, end):
+                if h_new[i] >= 0.0:
+                    continue
+                inflow = max(phi[i - 1], 0.0) + max(-phi[i], 0.0)
+                out = max(-phi[i - 1], 0.0) + max(phi[i], 0.0)
+                scale = min(max((h[i] + inflow) / out, 0.0), 1.0) if out > 0.0 else 0.0
+                if phi[i - 1] < 0.0:
+                    phi[i - 1] *= scale
+                if phi[i] > 0.0:
+                    phi[i] *= scale
+                for j in range(max(first, i - 1), min(end - 1, i + 1) + 1):
+                    h_new[j] = h[j] - (phi[j] - phi[j - 1])
+                h_new[i] = max(h_new[i], 0.0)
+                changed = True
+            if not changed:
+                break
+
+    def step(self, h, m, u, dt):
+        """Advances (h, m, u) by dt; returns the new (h, m) (u in place) and the largest wave speed."""
+        g, n = GHOSTS, self.n
+        lam = dt / self.dx
+        self.fill_ghosts(h, m, u)
+        self.predictor(h, m, u, dt, lam)
+        self.hold_ends(m)
+        if self.upstream == "wall":
+            self.mirror_predicted(g, -1)
+        if self.downstream == "wall":
+            self.mirror_predicted(g + n - 1, +1)
+        self.corrector(h, m, u, dt, lam)
+        if self.upstream == "wall":
+            self.mirror_staggered(g - 1, -1)
+        if self.downstream == "wall":
+            self.mirror_staggered(g + n - 1, +1)
+        return self.project(h, m, u)
+
+
+def initial_state(d: dict):
+    """Padded h, m, u and dx from the scenario's ``initial`` table (simulation.hpp, initial_state)."""
+    n, ini, h_dry = d["numerics"]["cells"], d["initial"], d["numerics"]["dry_depth"]
+    dx = d["channel"]["length"] / n
+    x = (np.arange(n) + 0.5) * dx
+    h0 = np.zeros(n)
+    u0 = np.zeros(n)
+    if ini["kind"] == "dam-break":
+        h0 = np.where(x < ini["position"], ini["depth_left"], ini["depth_right"])
+        u0[:] = ini["velocity"]
+    elif ini["kind"] == "block":
+        inside = (x >= ini["from"]) & (x < ini["to"])
+        h0 = np.where(inside, ini["depth"], 0.0)
+        u0 = np.where(inside, ini["velocity"], 0.0)
+    h, m, u = (np.zeros(n + 2 * GHOSTS) for _ in range(3))
+    i = slice(GHOSTS, GHOSTS + n)
+    h[i] = h0
+    u[i] = np.where(h0 > h_dry, u0, 0.0)
+    m[i] = h0 * u[i]
+    return x, h, m, u, dx
+
+
+def run(scenario):
+    """Runs ``scenario`` (a chute.Scenario) to output.t_end with the numpy reference.
+
+    Returns (x, h, u, steps): cell centres (m), depth (m) and velocity (m/s) at t_end, time steps taken.
+    """
+    d = scenario.to_dict()
+    if d["inflow"]["materials"]:
+        raise NotImplementedError("the reference has no material tracers")
+    sh = Physics.from_scenario(d)
+    x, h, m, u, dx = initial_state(d)
+    n, cfl, out = d["numerics"]["cells"], d["numerics"]["cfl"], d["output"]
+    scheme = NocReference(sh, n, dx, d["numerics"]["limiter"], d["boundary"]["upstream"], d["boundary"]["downstream"])
+    times = list(out["times"])
+    if not times or times[-1] < out["t_end"]:
+        times.append(out["t_end"])
+    i = slice(GHOSTS, GHOSTS + n)
+    # the first CFL speed in double precision (CentralScheme::measure)
+    beta_max = max(sh.k_active, sh.k_passive) * sh.g_normal
+    speed = float(np.max(np.abs(u[i]) + np.sqrt(beta_max * np.maximum(h[i], 0.0))))
+    t, steps, nxt = 0.0, 0, 0
+    if times[0] <= 0.0:
+        nxt = 1
+    while nxt < len(times):
+        target = times[nxt]
+        if not math.isfinite(speed):
+            raise FloatingPointError(f"non-finite wave speed at t = {t} s after {steps} steps")
+        dt = cfl * dx / speed if speed > 0.0 else target - t
+        lands = t + dt >= target * (1.0 - 1e-14) or dt >= target - t
+        if lands:
+            dt = target - t
+        h, m, speed = scheme.step(h, m, u, dt)
+        t = target if lands else t + dt
+        steps += 1
+        if lands:
+            nxt += 1
+    return x, h[i].copy(), u[i].copy(), steps
