@@ -5,6 +5,7 @@
     chute animate OUT.h5 -o FILM.gif [--fps 5] [--view bed|inclined] [--window 1.0] [--exaggeration 1.0]
     chute study [NAME ...] -o DIR [--fast] [--workers N] [--results]   (chute study --list: the studies)
     chute paper [-o DIR] [--fast] [--workers N]   every study, its figure, the paper's claims checked
+    chute bench [--tiny] [--repeat N] [--markdown FILE] [--figure PNG]   speed, memory, numpy and PyClaw
 
 Exit status: 0 success, 1 the run or the output failed, 2 the command line or the scenario is wrong.
 """
@@ -114,6 +115,12 @@ def _paper(args) -> int:
     return 0
 
 
+def _bench(args) -> int:
+    from . import bench
+
+    return bench.main(args)
+
+
 def _file_name(variant: str) -> str:
     return "".join(c if c.isalnum() or c in "=.-" else "_" for c in variant)
 
@@ -186,6 +193,13 @@ def parser() -> argparse.ArgumentParser:
     q.add_argument("--fast", action="store_true", help="coarse grids (numerics.cells = 400)")
     q.add_argument("--workers", type=int, help="parallel processes (default: the CPU count)")
     q.set_defaults(func=_paper)
+
+    from .bench import add_arguments
+
+    b = sub.add_parser("bench", help="throughput and memory against N, Python overhead, the numpy reference and "
+                                     "PyClaw (docs/benchmarks.md)")
+    add_arguments(b)
+    b.set_defaults(func=_bench)
     return p
 
 
