@@ -449,6 +449,12 @@ def report(tp, overhead, refs, peers, have_pyclaw: bool, repeat: int) -> str:
             parts.append("Cell-steps per second, chute over PyClaw at the same N (chute minmod against PyClaw "
                          "minmod, woodward against MC; PyClaw at CFL 0.9):\n\n" + _table(
                              ["N", "minmod", "woodward / MC"], ratio))
+        same = equal_error(peers)
+        if same:
+            parts.append("CPU time at equal L1(h) error: PyClaw (CFL 0.9) interpolated to each chute error "
+                         "(log-log, between the bracketing resolutions):\n\n" + _table(
+                             ["chute / PyClaw limiter", "chute N", "L1(h)", "chute CPU (s)", "PyClaw CPU (s)",
+                              "PyClaw / chute"], same))
     elif not have_pyclaw:
         parts.append("PyClaw (clawpack) is not installed: `pip install .[bench]` for the peer comparison.")
     return "\n\n".join(parts) + "\n"
@@ -464,6 +470,24 @@ def speed_ratios(peers):
             r.append(f"{a.rate / b.rate:.1f}×" if a and b else "–")
         if any(x != "–" for x in r):
             rows.append((n, *r))
+    return rows
+
+
+def equal_error(peers):
+    """For each chute point: PyClaw's CPU time at the same L1(h) error, interpolated linearly in
+    log(error)-log(time) between the two PyClaw resolutions that bracket it (PyClaw at CFL 0.9)."""
+    rows = []
+    for ours, theirs in (("minmod", "minmod"), ("woodward", "MC")):
+        ref = sorted(((m.l1_h, m.cpu_median) for m in peers if (m.code, m.limiter, m.cfl) == ("PyClaw", theirs, 0.9)),
+                     reverse=True)
+        for m in sorted((m for m in peers if (m.code, m.limiter) == ("chute", ours)), key=lambda m: m.cells):
+            for (e0, t0), (e1, t1) in zip(ref, ref[1:]):
+                if e0 >= m.l1_h >= e1 and e0 > e1:
+                    a = math.log(e0 / m.l1_h) / math.log(e0 / e1)
+                    t = math.exp(math.log(t0) + a * math.log(t1 / t0))
+                    rows.append((f"{ours} / {theirs}", m.cells, f"{m.l1_h:.3e}", f"{m.cpu_median:.3g}", f"{t:.3g}",
+                                 f"{t / m.cpu_median:.1f}×"))
+                    break
     return rows
 
 
