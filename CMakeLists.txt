@@ -52,8 +52,11 @@ target_link_libraries(chute_hdf5 INTERFACE chute::scenario ${HDF5_HL_LIBRARIES} 
 target_compile_definitions(chute_hdf5 INTERFACE ${HDF5_DEFINITIONS})
 
 add_library(chute_optimise INTERFACE)
-# -fopenmp-simd honours the scheme's `#pragma omp simd` (no OpenMP runtime); -fno-math-errno lets sqrt vectorise
-target_compile_options(chute_optimise INTERFACE $<$<CONFIG:Release>:-O3> -fopenmp-simd -fno-math-errno)
+# -fopenmp-simd honours the scheme's `#pragma omp simd` (no OpenMP runtime); -fno-math-errno lets sqrt vectorise;
+# -ffp-contract=off keeps a*b+c two roundings, so results are the same bits on every x86-64 CPU (with or
+# without FMA, vector body or scalar remainder) and equal the numpy reference (chute.reference) exactly;
+# it costs about 4 % of the speed (docs/benchmarks.md)
+target_compile_options(chute_optimise INTERFACE $<$<CONFIG:Release>:-O3> -fopenmp-simd -fno-math-errno -ffp-contract=off)
 if(CHUTE_NATIVE)
   target_compile_options(chute_optimise INTERFACE -march=native)
 endif()

@@ -1,6 +1,5 @@
-"""The plain-numpy reference (chute.reference) against the C++ scheme: the same algorithm, so the same
-numbers up to round-off (the C++ build contracts a*b + c into fused multiply-adds, numpy does not;
-built with -ffp-contract=off the two agree bitwise)."""
+"""The plain-numpy reference (chute.reference) against the C++ scheme: the same algorithm, and the C++
+is built with -ffp-contract=off (no fused multiply-adds, as in numpy), so the same bits."""
 
 import numpy as np
 import pytest
@@ -8,7 +7,7 @@ import pytest
 import chute
 from chute import reference
 
-TOLERANCE = 1e-12  # relative to the largest |h| and |u|
+TOLERANCE = 0.0  # bitwise; relative to the largest |h| and |u| if ever loosened
 H_LEFT, H_RIGHT, X0, T_END, G = 1.0, 0.1, 0.5, 0.1, 9.81  # Stoker's dam break on [0, 1] m
 
 
@@ -46,10 +45,9 @@ def test_dry_dam_break_with_a_wall():
 @pytest.mark.parametrize("limiter", chute.limiter_names())
 def test_savage_hutter_block_impact(limiter):
     # full model: Coulomb friction, K_act / K_pass, walls at both ends, a block sliding down 35 deg
-    # onto the wall (about 450-700 steps). Superbee, the most compressive limiter, amplifies the
-    # one-ulp differences of the fused multiply-adds fastest: 3e-11 here, 4e-8 after 1900 steps
-    # (docs/benchmarks.md); the other limiters stay below 1e-13.
-    agree(block(limiter, 0.8), tolerance=1e-10 if limiter == "superbee" else TOLERANCE)
+    # onto the wall (about 450-700 steps). With fused multiply-adds in the C++ the one-ulp differences
+    # grew to 3e-11 here with superbee (4e-8 after 1900 steps): bitwise agreement needs the same roundings.
+    agree(block(limiter, 0.8))
 
 
 def test_savage_hutter_block_heap():
