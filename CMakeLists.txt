@@ -19,6 +19,8 @@ option(CHUTE_BUILD_TESTS "Build the C++ tests (GoogleTest)" ON)
 option(CHUTE_BUILD_APPS "Build the chute_sim command-line program" ON)
 option(CHUTE_BUILD_PYTHON "Build the pybind11 module chute._core" OFF)
 option(CHUTE_NATIVE "Compile for this machine's CPU (-march=native)" ON)
+option(CHUTE_WERROR "Treat warnings in chute's own code as errors (-Werror)" OFF)
+option(CHUTE_SANITIZE "Build the tests and chute_sim with AddressSanitizer and UBSan" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
@@ -40,7 +42,7 @@ target_link_libraries(chute_scenario INTERFACE chute::chute tomlplusplus::tomlpl
 find_package(HDF5 REQUIRED COMPONENTS C HL)
 add_library(chute_hdf5 INTERFACE)
 add_library(chute::hdf5 ALIAS chute_hdf5)
-target_include_directories(chute_hdf5 INTERFACE ${HDF5_INCLUDE_DIRS})
+target_include_directories(chute_hdf5 SYSTEM INTERFACE ${HDF5_INCLUDE_DIRS})  # SYSTEM: not our warnings
 target_link_libraries(chute_hdf5 INTERFACE chute::scenario ${HDF5_HL_LIBRARIES} ${HDF5_C_LIBRARIES})
 target_compile_definitions(chute_hdf5 INTERFACE ${HDF5_DEFINITIONS})
 
@@ -51,10 +53,33 @@ if(CHUTE_NATIVE)
   target_compile_options(chute_optimise INTERFACE -march=native)
 endif()
 
+# Warnings for our own code (tests, apps, bindings). Third-party headers come in as SYSTEM include
+# directories (imported targets are SYSTEM by default; HDF5's above), so their warnings stay silent.
+add_library(chute_warnings INTERFACE)
+target_compile_options(chute_warnings INTERFACE -Wall -Wextra -Wpedantic $<$<BOOL:${CHUTE_WERROR}>:-Werror>)
+# GCC 12.0-12.2 (Debian bookworm) warns "'__Y' may be used uninitialized" inside its own
+# avx512fintrin.h once Eigen's AVX-512 packets are inlined into our loops (-march=native): the
+# intrinsics' deliberately undefined pass-through operand, GCC bug 105593, fixed in 12.3. The warning is
+# raised after inlining, so SYSTEM include directories do not hide it; it is switched off only for that
+# compiler with CHUTE_NATIVE, and stays on (and fatal with CHUTE_WERROR) in the portable build that
+# scripts/check_code.sh compiles.
+if(CHUTE_NATIVE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 12.3
+   AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12)
+  target_compile_options(chute_warnings INTERFACE -Wno-maybe-uninitialized)
+endif()
+
+# AddressSanitizer + UndefinedBehaviorSanitizer for the tests and chute_sim; any report aborts.
+add_library(chute_sanitize INTERFACE)
+if(CHUTE_SANITIZE)
+  set(_chute_sanitizers -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_compile_options(chute_sanitize INTERFACE ${_chute_sanitizers})
+  target_link_options(chute_sanitize INTERFACE ${_chute_sanitizers})
+endif()
+
 if(CHUTE_BUILD_APPS)
   find_package(CLI11 REQUIRED)
   add_executable(chute_sim apps/chute_sim.cpp)
-  target_link_libraries(chute_sim PRIVATE chute::hdf5 CLI11::CLI11 chute_optimise)
+  target_link_libraries(chute_sim PRIVATE chute::hdf5 CLI11::CLI11 chute_optimise chute_warnings chute_sanitize)
   install(TARGETS chute_sim RUNTIME DESTINATION bin)
 endif()
 
@@ -62,7 +87,7 @@ if(CHUTE_BUILD_PYTHON)
   find_package(Python REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG REQUIRED)
   pybind11_add_module(_core MODULE python/src/bindings.cpp WITH_SOABI)
-  target_link_libraries(_core PRIVATE chute::hdf5 chute_optimise)
+  target_link_libraries(_core PRIVATE chute::hdf5 chute_optimise chute_warnings)
   install(TARGETS _core DESTINATION chute)
   install(FILES scenarios/studies/pudasaini2008.toml DESTINATION chute RENAME studies.toml)  # read by chute.studies
   if(CHUTE_BUILD_APPS)
@@ -79,8 +104,7 @@ if(CHUTE_BUILD_TESTS)
   foreach(_src IN LISTS _chute_tests)
     get_filename_component(_name ${_src} NAME_WE)
     add_executable(${_name} ${_src})
-    target_link_libraries(${_name} PRIVATE chute::hdf5 GTest::gtest_main chute_optimise)
-    target_compile_options(${_name} PRIVATE -Wall -Wextra)
+    target_link_libraries(${_name} PRIVATE chute::hdf5 GTest::gtest_main chute_optimise chute_warnings chute_sanitize)
     target_compile_definitions(${_name} PRIVATE CHUTE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
     gtest_discover_tests(${_name} DISCOVERY_TIMEOUT 60)
   endforeach()

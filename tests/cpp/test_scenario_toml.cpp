@@ -102,7 +102,7 @@ TEST(ScenarioToml, RoundTripChanged) {
   s.initial.to = 0.75;
   s.initial.depth = 0.05;
   s.initial.velocity = -0.5;
-  s.inflow = {0.07, 0.0, 0.0, {{0.0, 0.06, 0.37}, {3.0, 0.0, 0.0}}};
+  s.inflow = {0.07, 0.0, 0.0, {{0.0, 0.06, 0.37}, {3.0, 0.0, 0.0}}, {}};
   s.boundary = {BoundaryKind::wall, BoundaryKind::outflow};
   s.numerics = {123, "superbee", 0.5, 1e-9};
   s.output = {2.5, {0.0, 1.0 / 7.0, 2.5}, 0.0};
