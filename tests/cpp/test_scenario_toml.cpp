@@ -236,7 +236,7 @@ TEST(ScenarioToml, RangeErrors) {
       {"[numerics]\ncells = 5", "s.toml: numerics.cells = 5 is out of range: allowed 10 <= cells <= 200000000"},
       {"[numerics]\ncfl = 0.7", "s.toml: numerics.cfl = 0.7 is out of range: allowed 0 < cfl <= 0.5"},
       {"[numerics]\ndry_depth = 1", "s.toml: numerics.dry_depth = 1 is out of range: allowed 0 < dry_depth < 1"},
-      {"[output]\nt_end = 0", "s.toml: output.t_end = 0 is out of range: allowed t_end > 0"},
+      {"[output]\nt_end = 0", "s.toml: output.t_end = 0 is out of range: allowed 0 < t_end <= 10000"},
       {"[output]\nseries_interval = -0.1",
        "s.toml: output.series_interval = -0.1 is out of range: allowed series_interval >= 0"},
   };
@@ -365,4 +365,52 @@ TEST(ScenarioToml, OutputTimes) {
   EXPECT_EQ(error_of("[output]\ntimes = [1, 12]"), "s.toml: output.times[1] = 12 is out of range" + allowed);
   EXPECT_EQ(error_of("[output]\ntimes = [-1]"), "s.toml: output.times[0] = -1 is out of range" + allowed);
   EXPECT_EQ(parse_scenario("[output]\ntimes = [0, 10]").output.times, (std::vector<double>{0.0, 10.0}));
+}
+
+// --- found by the fuzzer (tests/fuzz; the inputs are kept in tests/fuzz/regressions) ---
+
+TEST(ScenarioToml, MessagesStayOnOneLineForKeysWithNewlines) {
+  // a quoted key, a `--set` item and a TOML syntax error may all carry a newline into the message
+  EXPECT_EQ(error_of("[numerics]\n\"a\\nb\" = 1"), "s.toml: unknown key 'numerics.a\\nb' (did you mean 'numerics.cfl'?)");
+  EXPECT_EQ(error_of("", {"# flat bed\n\n[physics]\nearth_pressure=1"}),
+            "--set # flat bed\\n\\n[physics]\\nearth_pressure: unknown key '# flat bed\\n\\n[physics]\\nearth_pressure'");
+  EXPECT_EQ(error_of("", {"numerics.cfl\x1b"}),
+            "--set numerics.cfl\\u001B: expected key=value, e.g. --set numerics.cfl=0.4");
+  const std::string syntax = error_of("[physics]\nnet_driving = f\nalse\n");
+  EXPECT_EQ(syntax.rfind("s.toml:2:", 0), 0u) << syntax;
+}
+
+TEST(ScenarioToml, TEndIsCheckedBeforeThePanelTimesAreCounted) {
+  // t_end = inf counted panel times forever; a huge t_end allocated them all before any check
+  EXPECT_EQ(error_of("[output]\nt_end = inf"),
+            "s.toml: output.t_end = inf is not a finite number: allowed 0 < t_end <= 10000");
+  EXPECT_EQ(error_of("[output]\nt_end = 1e300"),
+            "s.toml: output.t_end = 1e+300 is out of range: allowed 0 < t_end <= 10000");
+  EXPECT_EQ(error_of("", {"output.t_end=nan"}),
+            "--set output.t_end: output.t_end = nan is not a finite number: allowed 0 < t_end <= 10000");
+  EXPECT_EQ(parse_scenario("[output]\nt_end = 1e4").output.times, paper_panel_times(1e4));
+  EXPECT_EQ(parse_scenario("[output]\nt_end = 5e3\ntimes = [1]").output.times, (std::vector<double>{1.0}));
+}
+
+TEST(ScenarioToml, MalformedTableHeadersAreSyntaxErrors) {
+  // toml++ 3.3 asserts on these in a debug build (a parse_key precondition); the library chute links
+  // must report them as TOML syntax errors
+  for (const char* text : {"[,numerics]\ncells = 100", "[[[1]]]", "[&", "[[="}) {
+    const std::string message = error_of(text);
+    EXPECT_EQ(message.rfind("s.toml:1:", 0), 0u) << message;
+    EXPECT_NE(message.find("TOML syntax error"), std::string::npos) << message;
+  }
+}
+
+TEST(ScenarioToml, NonAsciiWhereWhitespaceMayStand) {
+  // toml++ 3.3 reaches TOML_UNREACHABLE classifying these code points as whitespace (upstream
+  // marzer/tomlplusplus#295); the library chute links must still read or refuse them as TOML says
+  for (const char* text : {"\xef\xbb\xbb" "0.06,'''atic", "[numerics]\ncells = 100\xc3\xa9", "\xc2\xa7 = 1",
+                           "[numerics]\ncells = 100 \xe3\x80\x81"}) {
+    const std::string message = error_of(text);
+    EXPECT_NE(message.find("TOML syntax error"), std::string::npos) << message;
+  }
+  const Scenario s = parse_scenario("[inflow]\nmaterials = [{name = \"\"\"\\\n  \xc2\xa7x\"\"\", volume = 15}]");
+  ASSERT_EQ(s.inflow.materials.size(), 1u);
+  EXPECT_EQ(s.inflow.materials[0].name, "\xc2\xa7x");
 }

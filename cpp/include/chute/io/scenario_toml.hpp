@@ -10,6 +10,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -96,6 +97,25 @@ inline std::string trim(const std::string& s) {
   return first == std::string::npos ? "" : s.substr(first, last - first + 1);
 }
 
+/// `s` with its control characters as TOML escapes (a newline as \n, ESC as \u001B): keys and `--set`
+/// items are the user's text and may hold a newline, but a message stays on one line.
+inline std::string one_line(std::string_view s) {
+  std::string out;
+  for (const char c : s) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u >= 0x20 && u != 0x7f) {
+      out += c;
+    } else if (c == '\n' || c == '\t' || c == '\r') {
+      out += c == '\n' ? "\\n" : c == '\t' ? "\\t" : "\\r";
+    } else {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04X", u);
+      out += buf;
+    }
+  }
+  return out;
+}
+
 inline std::size_t edit_distance(std::string_view a, std::string_view b) {  // Levenshtein
   std::vector<std::size_t> row(b.size() + 1);
   std::iota(row.begin(), row.end(), std::size_t{0});
@@ -128,7 +148,7 @@ std::string did_you_mean(std::string_view word, const Names& names) {
 // --- errors ---
 
 [[noreturn]] inline void fail(const std::string& where, const std::string& what) {
-  throw ScenarioError(where + ": " + what);
+  throw ScenarioError(one_line(where + ": " + what));
 }
 
 [[noreturn]] inline void wrong_type(const std::string& where, const std::string& key, const std::string& expected,
@@ -476,7 +496,7 @@ inline const std::vector<KeySpec>& specs() {
       limiter(),
       real(CHUTE_KEY(numerics, cfl), gt(0).le(0.5)),
       real(CHUTE_KEY(numerics, dry_depth), gt(0).lt(1)),
-      real(CHUTE_KEY(output, t_end), gt(0)),
+      real(CHUTE_KEY(output, t_end), gt(0).le(1e4)),  // s; the default snapshots, every 0.2655 s, stay < 40 000
       times(),
       real(CHUTE_KEY(output, series_interval), ge(0)),
       real(CHUTE_KEY(output, front_depth), gt(0)),
@@ -555,8 +575,8 @@ inline toml::table parse_toml(std::string_view text, const std::string& source) 
     return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
     const auto& at = e.source().begin;
-    throw ScenarioError(source + ":" + std::to_string(at.line) + ":" + std::to_string(at.column) +
-                        ": TOML syntax error: " + std::string(e.description()));
+    throw ScenarioError(one_line(source + ":" + std::to_string(at.line) + ":" + std::to_string(at.column) +
+                                 ": TOML syntax error: " + std::string(e.description())));
   }
 }
 
@@ -633,6 +653,7 @@ inline Scenario parse_scenario(std::string_view toml_text, std::string_view sour
     for (const auto& m : s.inflow.materials) s.inflow.volume += m.volume;
   }
   if (!root["output"]["times"]) {
+    find_spec("output.t_end")->check(s, origin("output.t_end"));  // before counting out panels up to t_end
     s.output.times = paper_panel_times(s.output.t_end);
     if (s.output.times.empty()) s.output.times = {s.output.t_end};
   }
