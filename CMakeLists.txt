@@ -21,6 +21,7 @@ option(CHUTE_BUILD_PYTHON "Build the pybind11 module chute._core" OFF)
 option(CHUTE_NATIVE "Compile for this machine's CPU (-march=native)" ON)
 option(CHUTE_WERROR "Treat warnings in chute's own code as errors (-Werror)" OFF)
 option(CHUTE_SANITIZE "Build the tests and chute_sim with AddressSanitizer and UBSan" OFF)
+option(CHUTE_BUILD_FUZZ "Build the libFuzzer target fuzz_scenario (needs Clang)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
@@ -108,4 +109,21 @@ if(CHUTE_BUILD_TESTS)
     target_compile_definitions(${_name} PRIVATE CHUTE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
     gtest_discover_tests(${_name} DISCOVERY_TIMEOUT 60)
   endforeach()
+endif()
+
+if(CHUTE_BUILD_FUZZ)
+  # libFuzzer target for the scenario parser, run by scripts/check_code.sh (README, "Checking the code").
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CHUTE_BUILD_FUZZ needs Clang (-fsanitize=fuzzer), e.g. -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  add_executable(fuzz_scenario tests/fuzz/fuzz_scenario.cpp)
+  # toml++ compiled in (header-only) rather than Debian's shared library, so that the TOML parser is
+  # instrumented too: libFuzzer sees its coverage, ASan its memory accesses.
+  get_target_property(_toml_includes tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
+  target_include_directories(fuzz_scenario SYSTEM PRIVATE ${_toml_includes})
+  target_compile_definitions(fuzz_scenario PRIVATE TOML_HEADER_ONLY=1)
+  target_link_libraries(fuzz_scenario PRIVATE chute::chute chute_warnings)
+  set(_chute_fuzz_flags -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_compile_options(fuzz_scenario PRIVATE ${_chute_fuzz_flags})
+  target_link_options(fuzz_scenario PRIVATE ${_chute_fuzz_flags})
 endif()

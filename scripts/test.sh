@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs chute and runs every test: the C++ suite (GoogleTest through ctest) and pytest.
+# Installs chute and runs every test: the C++ suite (GoogleTest through ctest), pytest, and the checks
+# on the code itself (scripts/check_code.sh: sanitizers, -Werror, the scenario fuzzer for 60 s).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -7,3 +8,4 @@ cmake -S . -B build/tests -DCMAKE_BUILD_TYPE=Release -DCHUTE_BUILD_PYTHON=OFF >/
 cmake --build build/tests -j "$(nproc)"
 ctest --test-dir build/tests --output-on-failure
 PATH="$PWD/.venv/bin:$PATH" .venv/bin/python -m pytest
+bash scripts/check_code.sh

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -399,6 +401,17 @@ TEST(ScenarioToml, MalformedTableHeadersAreSyntaxErrors) {
     const std::string message = error_of(text);
     EXPECT_EQ(message.rfind("s.toml:1:", 0), 0u) << message;
     EXPECT_NE(message.find("TOML syntax error"), std::string::npos) << message;
+  }
+}
+
+TEST(ScenarioToml, FuzzDictionaryNamesEveryKey) {
+  std::ifstream in(std::string(CHUTE_SOURCE_DIR) + "/tests/fuzz/scenario.dict");
+  ASSERT_TRUE(in) << "tests/fuzz/scenario.dict";
+  const std::string dict{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  for (const auto& key : scenario_keys()) {
+    const auto dot = key.find('.');
+    EXPECT_NE(dict.find("\n\"[" + key.substr(0, dot) + "]\"\n"), std::string::npos) << key;
+    EXPECT_NE(dict.find("\n\"" + key.substr(dot + 1) + "\"\n"), std::string::npos) << key;
   }
 }
 
