@@ -246,7 +246,9 @@ TEST(ScenarioToml, RangeErrors) {
 
 TEST(ScenarioToml, TooManyCellsSaysTheMemory) {
   const std::string message = error_of("[numerics]\ncells = 300000000");
-  EXPECT_NE(message.find("numerics.cells = 300000000 is out of range (about 233 GB of memory"), std::string::npos)
+  EXPECT_NE(message.find("numerics.cells = 300000000 is out of range (about 386 GB of memory: 41 GB for the grid, "
+                         "346 GB for 36 snapshots, 513 kB for the series)"),
+            std::string::npos)
       << message;
   EXPECT_NE(message.find("allowed 10 <= cells <= 200000000"), std::string::npos) << message;
   EXPECT_NE(error_of("[numerics]\ncells = 5000000000").find("allowed 10 <= cells <= 200000000"), std::string::npos);

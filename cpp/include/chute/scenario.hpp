@@ -4,10 +4,18 @@
 /// Reading and writing TOML lives in io/scenario_toml.hpp; this header has no dependencies.
 #pragma once
 
+#include <cstddef>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace chute {
+
+/// A scenario that cannot be run: a key unknown, of the wrong type or out of range, or a run too
+/// large for this machine. The message is one line, "<source>: <what>: allowed ...".
+struct ScenarioError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 struct Channel {
   double length = 2.0;  // m, from the silo gate (x = 0) to the downstream end
@@ -108,12 +116,13 @@ struct Scenario {
   Output output;
 };
 
-/// The paper's panel times: panel 2 at 1.00 s, one panel every 0.2655 s (Figs. 3, 9).
-inline std::vector<double> paper_panel_times(double t_end) {
+/// The paper's panel times up to t_end: panel 2 at 1.00 s, one panel every 0.2655 s (Figs. 3, 9);
+/// at most `max_count` of them (so t_end = inf or 1e12 cannot exhaust the memory).
+inline std::vector<double> paper_panel_times(double t_end, std::size_t max_count = 1'000'000) {
   std::vector<double> times;
-  for (int panel = 1;; ++panel) {
+  for (int panel = 1; times.size() < max_count; ++panel) {
     const double t = 1.00 + (panel - 2) * 0.2655;
-    if (t > t_end + 1e-12) break;
+    if (!(t <= t_end + 1e-12)) break;  // also ends for t_end = nan
     times.push_back(t);
   }
   return times;

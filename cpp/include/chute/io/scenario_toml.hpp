@@ -29,17 +29,15 @@
 #include "chute/scenario.hpp"
 
 #include "chute/limiters.hpp"
+#include "chute/resources.hpp"
 
 namespace chute {
-
-struct ScenarioError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 namespace scenario_io {
 
 constexpr double inf = std::numeric_limits<double>::infinity();
 constexpr std::int64_t max_cells = 200'000'000;
+constexpr std::size_t max_panel_times = 10'000;  // default output.times, one every 0.2655 s: t_end up to ~2655 s
 
 // --- text helpers ---
 
@@ -309,19 +307,19 @@ inline KeySpec earth_pressure() {
           }};
 }
 
-/// `snapshots` = 0: not known yet, so no memory estimate.
-inline void check_cells(const std::string& where, std::int64_t cells, std::size_t snapshots) {
+/// `s` null: the rest of the scenario is not read yet, so no memory estimate. The fixed cap keeps the
+/// count an int; whether a run fits on this machine is check_memory's (resources.hpp) to say.
+inline void check_cells(const std::string& where, std::int64_t cells, const Scenario* s) {
   if (cells >= 10 && cells <= max_cells) return;
   std::string why = " is out of range";
-  if (cells > max_cells && snapshots > 0)
-    why += " (about " + std::to_string(std::llround(double(cells) * (200.0 + 16.0 * double(snapshots)) / 1e9)) +
-           " GB of memory: 200 bytes per cell for the state plus 16 bytes per cell for each of " +
-           std::to_string(snapshots) + " snapshots)";
+  if (cells > max_cells && s) {
+    const MemoryEstimate e = estimate_memory(double(cells), snapshot_count(s->output), s->inflow.materials.size(),
+                                             series_rows(s->output));
+    why += " (about " + bytes_text(e.total()) + " of memory: " + parts_text(e) + ")";
+  }
   fail(where, "numerics.cells = " + std::to_string(cells) + why + ": allowed 10 <= cells <= " +
                   std::to_string(max_cells));
 }
-
-inline std::size_t snapshots(const Scenario& s) { return s.output.times.size() + 1; }  // + t_end
 
 inline KeySpec cells() {
   return {"numerics", "cells",
@@ -329,11 +327,11 @@ inline KeySpec cells() {
             if (!n.is_integer()) wrong_type(where, "numerics.cells", "an integer", n);
             const std::int64_t value = n.as_integer()->get();
             if (value < std::numeric_limits<int>::min() || value > std::numeric_limits<int>::max())
-              check_cells(where, value, 0);
+              check_cells(where, value, nullptr);
             s.numerics.cells = static_cast<int>(value);
           },
           [](const Scenario& s) { return std::to_string(s.numerics.cells); },
-          [](const Scenario& s, const std::string& where) { check_cells(where, s.numerics.cells, snapshots(s)); }};
+          [](const Scenario& s, const std::string& where) { check_cells(where, s.numerics.cells, &s); }};
 }
 
 inline KeySpec limiter() {
@@ -416,7 +414,9 @@ inline KeySpec materials() {
             for (std::size_t i = 0; i < rows.size(); ++i) {
               const std::string item = key + "[" + std::to_string(i) + "]";
               if (!(std::isfinite(rows[i].volume) && rows[i].volume > 0))
-                fail(where, item + ".volume = " + number(rows[i].volume) + " is out of range: allowed volume > 0 (litres)");
+                fail(where, item + ".volume = " + number(rows[i].volume) +
+                                (std::isfinite(rows[i].volume) ? " is out of range" : " is not a finite number") +
+                                ": allowed volume > 0 (litres)");
               if (rows[i].name.empty()) fail(where, item + ".name is empty: allowed a non-empty, unique name");
               for (std::size_t j = 0; j < i; ++j)
                 if (rows[j].name == rows[i].name)
@@ -524,12 +524,15 @@ inline const KeySpec* find_spec(const std::string& key) {
   return nullptr;
 }
 
-/// The closest valid key, else one with the same name in another table (`[numerics] t_end`).
+/// A valid key one edit away, else one with the same name in another table (`[numerics] t_end`), else
+/// the closest within three edits.
 inline std::string key_hint(const std::string& key) {
-  if (std::string hint = did_you_mean(key, keys()); !hint.empty()) return hint;
-  for (const auto& spec : specs())
+  const auto all = keys();
+  for (const auto& k : all)  // one letter off: a slip in the right table
+    if (edit_distance(key, k) == 1) return " (did you mean '" + k + "'?)";
+  for (const auto& spec : specs())  // the right name in the wrong table ([output] kind: initial.kind)
     if (spec.name == leaf(key)) return " (did you mean '" + spec.key() + "'?)";
-  return "";
+  return did_you_mean(key, all);
 }
 
 /// Checks between keys: friction angles, the initial state inside the channel, the inflow volume.
@@ -561,6 +564,22 @@ inline void check_relations(const Scenario& s, const Origin& at) {
   if (s.boundary.upstream == BoundaryKind::inflow && !(s.inflow.volume > 0))
     fail(at("inflow.volume"), "inflow.volume = 0 is out of range with boundary.upstream = \"inflow\": "
                               "allowed volume > 0 (litres)");
+}
+
+/// output.times when the file has none: the paper's panel times up to t_end (just t_end if no panel
+/// comes before it); a t_end so long that they would be more than max_panel_times is refused.
+inline void default_times(Scenario& s, const Origin& origin) {
+  const double t_end = s.output.t_end;
+  s.output.times = {t_end};
+  if (!std::isfinite(t_end)) return;  // check_number names it
+  auto panels = paper_panel_times(t_end, max_panel_times + 1);
+  if (panels.size() > max_panel_times)
+    fail(origin("output.t_end"), "output.t_end = " + number(t_end) + " without output.times would take more than " +
+                                     std::to_string(max_panel_times) +
+                                     " snapshots at the paper's panel times (one every 0.2655 s): allowed t_end <= " +
+                                     number(paper_panel_times(t_end, max_panel_times).back()) +
+                                     " without output.times; give output.times");
+  if (!panels.empty()) s.output.times = std::move(panels);
 }
 
 inline void check_scenario(const Scenario& s, const Origin& origin) {
@@ -652,10 +671,7 @@ inline Scenario parse_scenario(std::string_view toml_text, std::string_view sour
     s.inflow.volume = 0.0;
     for (const auto& m : s.inflow.materials) s.inflow.volume += m.volume;
   }
-  if (!root["output"]["times"]) {
-    s.output.times = paper_panel_times(s.output.t_end);
-    if (s.output.times.empty()) s.output.times = {s.output.t_end};
-  }
+  if (!root["output"]["times"]) default_times(s, origin);
   check_scenario(s, origin);
   return s;
 }

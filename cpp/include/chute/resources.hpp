@@ -1,0 +1,181 @@
+/// Memory a run needs and memory this process may use: a grid that cannot fit is refused before
+/// anything is allocated. The estimate counts the arrays a run holds at its peak (state.hpp,
+/// central_scheme.hpp, materials.hpp, simulation.hpp's Recorder); what is available is the least of
+/// /proc/meminfo's MemAvailable, the cgroup's limit less its usage, and ulimit -v / -d less what the
+/// process already maps. A property of the run on this machine, not of the scenario file.
+#pragma once
+
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "chute/scenario.hpp"
+
+namespace chute {
+
+namespace resources {
+
+// doubles held per cell for the whole run
+constexpr int state_doubles = 3;    // h, m, u (State)
+constexpr int scheme_doubles = 13;  // CentralScheme's work arrays
+constexpr int centre_doubles = 1;   // Result::x
+// per cell and material: the tracer depths and their interface transfers (MaterialTracers)
+constexpr int tracer_doubles = 2;
+// a snapshot is held twice at the peak: by the Recorder and by the Result it fills (or by the Result
+// and the row-major copy that the HDF5 writer makes, or by the Result and its numpy arrays)
+constexpr int snapshot_copies = 2;
+constexpr int series_columns = 16;  // doubles per series row (hdf5.hpp series_columns())
+
+}  // namespace resources
+
+/// Bytes a run needs at its peak, by what they hold.
+struct MemoryEstimate {
+  double grid = 0.0;       // state, scheme work arrays, cell centres, material tracers
+  double snapshots = 0.0;  // h and u (and the strata) at every snapshot, twice
+  double series = 0.0;     // series rows, twice (0 when output.series_interval = 0: one row a step, unknown)
+  double per_cell = 0.0;    // bytes of grid and snapshots per cell
+  std::size_t snapshot_count = 0;
+
+  double total() const { return grid + snapshots + series; }
+};
+
+/// Snapshots a run records: output.times, and t_end if it is not the last of them.
+inline std::size_t snapshot_count(const Output& out) {
+  return out.times.size() + (out.times.empty() || out.times.back() < out.t_end ? 1 : 0);
+}
+
+inline MemoryEstimate estimate_memory(double cells, std::size_t snapshots, std::size_t materials,
+                                      double series_rows) {
+  using namespace resources;
+  MemoryEstimate e;
+  const double doubles = 8.0, layers = double(materials), count = double(snapshots);
+  const double grid_per_cell = doubles * (state_doubles + scheme_doubles + centre_doubles + tracer_doubles * layers);
+  const double snapshots_per_cell = doubles * count * (2.0 + layers) * snapshot_copies;  // h, u, strata
+  e.snapshot_count = snapshots;
+  e.per_cell = grid_per_cell + snapshots_per_cell;
+  e.grid = cells * grid_per_cell;
+  e.snapshots = cells * snapshots_per_cell;
+  e.series = doubles * series_rows * series_columns * snapshot_copies;
+  return e;
+}
+
+/// Series rows a run records at most; 0 when output.series_interval = 0 (a row every step: not known).
+inline double series_rows(const Output& out) {
+  return out.series_interval > 0 ? std::floor(out.t_end / out.series_interval) + 2 : 0.0;
+}
+
+inline MemoryEstimate estimate_memory(const Scenario& s) {
+  return estimate_memory(double(s.numerics.cells), snapshot_count(s.output), s.inflow.materials.size(),
+                         series_rows(s.output));
+}
+
+/// "386 GB", "1.5 GB", "350 MB", "12 kB".
+inline std::string bytes_text(double bytes) {
+  const char* units[] = {"bytes", "kB", "MB", "GB", "TB", "PB"};
+  int u = 0;
+  while (bytes >= 1000 && u < 5) bytes /= 1000, ++u;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, bytes < 10 && u > 0 ? "%.1f %s" : "%.0f %s", bytes, units[u]);
+  return buf;
+}
+
+/// "4.6 GB for the grid, 381 GB for 36 snapshots[, 1.3 MB for the series]".
+inline std::string parts_text(const MemoryEstimate& e) {
+  std::string parts = bytes_text(e.grid) + " for the grid, " + bytes_text(e.snapshots) + " for " +
+                      std::to_string(e.snapshot_count) + " snapshots";
+  return e.series > 0 ? parts + ", " + bytes_text(e.series) + " for the series" : parts;
+}
+
+/// Memory this process may still allocate, and what limits it.
+struct AvailableMemory {
+  double bytes = std::numeric_limits<double>::infinity();
+  std::string limit = "no known limit";  // what sets it: "MemAvailable in /proc/meminfo", "ulimit -v", ...
+
+  void bound(double b, const std::string& why) {
+    if (b < bytes) bytes = std::max(b, 0.0), limit = why;
+  }
+};
+
+namespace resources {
+
+/// The first number in `path` (after `field` if given, e.g. "MemAvailable:"), times `scale`; < 0 if absent.
+inline double read_number(const std::string& path, const std::string& field = "", double scale = 1.0) {
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!field.empty() && line.rfind(field, 0) != 0) continue;
+    std::istringstream words(field.empty() ? line : line.substr(field.size()));
+    double v;
+    if (words >> v) return v * scale;  // "max" (no cgroup limit) reads as nothing
+    return -1.0;
+  }
+  return -1.0;
+}
+
+}  // namespace resources
+
+inline AvailableMemory available_memory() {
+  using resources::read_number;
+  AvailableMemory have;
+  if (const double b = read_number("/proc/meminfo", "MemAvailable:", 1024.0); b >= 0)
+    have.bound(b, "MemAvailable in /proc/meminfo");
+  else if (const long pages = ::sysconf(_SC_AVPHYS_PAGES), size = ::sysconf(_SC_PAGESIZE); pages > 0 && size > 0)
+    have.bound(double(pages) * double(size), "free physical memory");
+  // cgroup v2, then v1 (a huge v1 limit means none)
+  for (const auto& [limit, usage] : {std::pair{"/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory.current"},
+                                     std::pair{"/sys/fs/cgroup/memory/memory.limit_in_bytes",
+                                               "/sys/fs/cgroup/memory/memory.usage_in_bytes"}}) {
+    const double l = read_number(limit), used = read_number(usage);
+    if (l >= 0 && l < 1e18) have.bound(l - std::max(used, 0.0), std::string("the cgroup limit in ") + limit);
+  }
+  // address-space and data-segment limits, less what the process already maps
+  for (const auto& [resource, field, name] : {std::tuple{RLIMIT_AS, "VmSize:", "ulimit -v"},
+                                              std::tuple{RLIMIT_DATA, "VmData:", "ulimit -d"}}) {
+    rlimit r{};
+    if (::getrlimit(resource, &r) != 0 || r.rlim_cur == RLIM_INFINITY) continue;
+    const double mapped = std::max(read_number("/proc/self/status", field, 1024.0), 0.0);
+    have.bound(double(r.rlim_cur) - mapped, name);
+  }
+  return have;
+}
+
+/// Why the run does not fit in `have`, as "numerics.cells = N needs about ...: allowed ...", or "".
+inline std::string why_not_enough_memory(const Scenario& s, const AvailableMemory& have) {
+  const MemoryEstimate need = estimate_memory(s);
+  if (!(need.total() > have.bytes)) return "";
+  const double fixed = need.series, room = have.bytes - fixed;
+  const long long most = room > 0 ? static_cast<long long>(std::min(room / need.per_cell, 2e9)) : 0;
+  return "numerics.cells = " + std::to_string(s.numerics.cells) + " needs about " + bytes_text(need.total()) +
+         " of memory (" + parts_text(need) + "), more than the " + bytes_text(have.bytes) + " available (limited by " +
+         have.limit + "): allowed cells <= " + std::to_string(most) + " with " + std::to_string(need.snapshot_count) +
+         " snapshots on this machine (fewer output.times allow more)";
+}
+
+/// Refuses, before anything is allocated, a run that needs more memory than this process may use.
+/// Throws ScenarioError naming `source`, or "--set numerics.cells" when an override set the cells.
+inline void check_memory(const Scenario& s, const std::string& source, const std::vector<std::string>& overrides = {},
+                         const AvailableMemory& have = available_memory()) {
+  const std::string why = why_not_enough_memory(s, have);
+  if (why.empty()) return;
+  std::string where = source.empty() ? "<defaults>" : source;
+  for (const auto& item : overrides) {
+    std::string key = item.substr(0, item.find('='));
+    key.erase(0, key.find_first_not_of(" \t"));
+    key.erase(key.find_last_not_of(" \t") + 1);
+    if (key == "numerics.cells") where = "--set numerics.cells";
+  }
+  throw ScenarioError(where + ": " + why);
+}
+
+}  // namespace chute

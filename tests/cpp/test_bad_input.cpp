@@ -1,0 +1,324 @@
+// Bad input for every scenario key, driven by the key table (scenario_keys()), so a key added later is
+// covered without touching this file: wrong types, NaN and +-inf, the advertised range enforced at its
+// bounds, misspellings and keys in the wrong table. Each case runs from a file and through --set.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <optional>
+#include <regex>
+#include <string>
+#include <vector>
+
+#include "chute/io/scenario_toml.hpp"
+
+using namespace chute;
+using scenario_io::toml_float;
+
+namespace {
+
+const double inf = std::numeric_limits<double>::infinity();
+
+std::string section(const std::string& key) { return key.substr(0, key.find('.')); }
+std::string name(const std::string& key) { return key.substr(key.find('.') + 1); }
+
+/// The ScenarioError of `key = value` written in a file "s.toml", or "" if it parses.
+std::string file_error(const std::string& key, const std::string& value, const std::string& extra = "") {
+  try {
+    parse_scenario("[" + section(key) + "]\n" + name(key) + " = " + value + "\n" + extra, "s.toml");
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+/// The same through `--set key=value` on an empty file.
+std::string set_error(const std::string& key, const std::string& value) {
+  try {
+    parse_scenario("", "s.toml", {key + "=" + value});
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+/// Checks that both ways refuse `value` with `what` (the message after "<source>: "), or with a
+/// message that starts with `what` and ends with `allowed` when that is given.
+void expect_refused(const std::string& key, const std::string& value, const std::string& what,
+                    const std::string& allowed = "") {
+  const std::string from_file = file_error(key, value), from_set = set_error(key, value);
+  if (allowed.empty()) {
+    EXPECT_EQ(from_file, "s.toml: " + what) << key << " = " << value;
+    EXPECT_EQ(from_set, "--set " + key + ": " + what) << key << " = " << value;
+    return;
+  }
+  EXPECT_EQ(from_file.rfind("s.toml: " + what, 0), 0u) << from_file;
+  EXPECT_EQ(from_set, "--set " + key + from_file.substr(6));
+  EXPECT_GT(from_file.size(), allowed.size());
+  EXPECT_EQ(from_file.substr(from_file.size() - allowed.size()), allowed) << from_file;
+}
+
+bool starts_with(const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; }
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+/// The type of each key's default value, as written by to_toml.
+toml::node_type type_of(const std::string& key) {
+  static const toml::table defaults = toml::parse(to_toml(parse_scenario("")));
+  return defaults.at_path(key).type();
+}
+
+/// The allowed interval as the message prints it, "0 < cfl <= 0.5", "width > 0", "any finite position".
+struct Bounds {
+  std::optional<double> lo, hi;
+  bool lo_closed = false, hi_closed = false;
+};
+
+Bounds parse_allowed(const std::string& allowed, const std::string& leaf) {
+  static const std::string number = R"(([-+0-9.e]+|inf))";
+  const std::regex both("^" + number + " (<=?) " + leaf + " (<=?) " + number + "$");
+  const std::regex above("^" + leaf + " (>=?) " + number + "$"), below("^" + leaf + " (<=?) " + number + "$");
+  std::smatch m;
+  Bounds b;
+  if (std::regex_match(allowed, m, both)) {
+    b.lo = std::stod(m[1]), b.lo_closed = m[2] == "<=", b.hi_closed = m[3] == "<=", b.hi = std::stod(m[4]);
+  } else if (std::regex_match(allowed, m, above)) {
+    b.lo = std::stod(m[2]), b.lo_closed = m[1] == ">=";
+  } else if (std::regex_match(allowed, m, below)) {
+    b.hi = std::stod(m[2]), b.hi_closed = m[1] == "<=";
+  } else {
+    EXPECT_EQ(allowed, "any finite " + leaf) << "cannot read the range '" << allowed << "'";
+  }
+  return b;
+}
+
+/// "allowed ..." from a message "...: allowed X".
+std::string allowed_of(const std::string& message) {
+  const auto at = message.rfind(": allowed ");
+  return at == std::string::npos ? "" : message.substr(at + 10);
+}
+
+/// Bad values for each array key: a non-finite number in the place a number goes, other lines of its
+/// table, and the message.
+struct ArrayCase {
+  std::string value, extra, what;
+};
+const std::map<std::string, ArrayCase>& non_finite_arrays() {
+  static const std::map<std::string, ArrayCase> cases{
+      {"output.times", {"[1.0, nan]", "", "output.times[1] = nan is not a finite number"}},
+      {"inflow.hydrograph",
+       {"[[0.0, inf, 0.37]]", "", "inflow.hydrograph[0] = [0.0, inf, 0.37] has a value that is not a finite number"}},
+      {"inflow.materials",
+       {"[{name = \"a\", volume = -inf}]", "volume = 5", "inflow.materials[0].volume = -inf is not a finite number"}},
+  };
+  return cases;
+}
+
+}  // namespace
+
+TEST(EveryKey, HasAKnownType) {
+  for (const auto& key : scenario_keys()) {
+    const auto t = type_of(key);
+    EXPECT_TRUE(t == toml::node_type::floating_point || t == toml::node_type::integer ||
+                t == toml::node_type::boolean || t == toml::node_type::string || t == toml::node_type::array)
+        << key << " has a default of a type this file has no bad values for: " << t;
+    if (t == toml::node_type::array) EXPECT_TRUE(non_finite_arrays().count(key)) << "add a case for " << key;
+  }
+}
+
+TEST(EveryKey, WrongTypeSaysWhatIsAllowed) {
+  for (const auto& key : scenario_keys()) {
+    const bool is_bool = type_of(key) == toml::node_type::boolean;
+    for (const auto& [value, got] : {std::pair{std::string(is_bool ? "1" : "true"), is_bool ? "integer 1" : "boolean true"},
+                                     std::pair{std::string("{ a = 1 }"), "table {...}"}}) {
+      for (const std::string& message : {file_error(key, value), set_error(key, value)}) {
+        EXPECT_TRUE(starts_with(message, "s.toml: " + key + " must be ") ||
+                    starts_with(message, "--set " + key + ": " + key + " must be "))
+            << message;
+        EXPECT_TRUE(ends_with(message, std::string(", got ") + got)) << message;
+        EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+      }
+    }
+  }
+}
+
+TEST(EveryKey, NonFiniteNumbersAreRefused) {
+  for (const auto& key : scenario_keys()) {
+    const auto t = type_of(key);
+    for (const char* value : {"nan", "inf", "-inf"}) {
+      if (t == toml::node_type::floating_point) {
+        const std::string message = file_error(key, value);
+        EXPECT_TRUE(starts_with(message, "s.toml: " + key + " = " + value + " is not a finite number: allowed "))
+            << message;
+        EXPECT_EQ(set_error(key, value), "--set " + key + message.substr(6)) << key;
+      } else if (t == toml::node_type::integer) {
+        expect_refused(key, value, key + " must be an integer, got floating-point " + value);
+      }
+    }
+    if (t == toml::node_type::array) {
+      const auto& [value, extra, what] = non_finite_arrays().at(key);
+      const std::string message = file_error(key, value, extra);
+      EXPECT_TRUE(starts_with(message, "s.toml: " + what + ": allowed ")) << message;
+    }
+  }
+}
+
+TEST(EveryKey, StringsOutsideTheNamesAreRefused) {
+  for (const auto& key : scenario_keys()) {
+    if (type_of(key) != toml::node_type::string) continue;
+    const std::string message = file_error(key, "\"no-such-thing\"");
+    EXPECT_TRUE(starts_with(message, "s.toml: " + key + " = \"no-such-thing\" is not ")) << message;
+    EXPECT_NE(message.find(": allowed "), std::string::npos) << message;
+    EXPECT_EQ(set_error(key, "no-such-thing"), "--set " + key + message.substr(6)) << "a bare word is a string";
+  }
+}
+
+/// The range a number key advertises (in its NaN message) is the one it enforces: the nearest values
+/// outside are refused with the same text, the bounds themselves (or the nearest values inside) pass
+/// this key's check (another key's check may still refuse them: inflow.volume = 0 with an inflow).
+TEST(EveryKey, AdvertisedRangeIsEnforcedAtItsBounds) {
+  int bounded = 0;
+  for (const auto& key : scenario_keys()) {
+    const auto t = type_of(key);
+    if (t != toml::node_type::floating_point && t != toml::node_type::integer) continue;
+    const bool integer = t == toml::node_type::integer;
+    const std::string probe = file_error(key, integer ? "-1" : "nan"), allowed = allowed_of(probe);
+    if (integer && probe.empty()) {
+      ADD_FAILURE() << key << " = -1 is accepted; give this test another probe for its range";
+      continue;
+    }
+    ASSERT_FALSE(allowed.empty()) << probe;
+    const Bounds b = parse_allowed(allowed, scenario_io::leaf(key));
+    const auto text = [&](double v) { return integer ? std::to_string(std::llround(v)) : toml_float(v); };
+    const auto printed = [&](double v) { return integer ? std::to_string(std::llround(v)) : scenario_io::number(v); };
+    const auto step = [&](double v, double to) { return integer ? v + (to > v ? 1 : -1) : std::nextafter(v, to); };
+    std::vector<std::pair<double, double>> ends;  // (outside, inside)
+    if (b.lo) ends.push_back({b.lo_closed ? step(*b.lo, -inf) : *b.lo, b.lo_closed ? *b.lo : step(*b.lo, inf)});
+    if (b.hi) ends.push_back({b.hi_closed ? step(*b.hi, inf) : *b.hi, b.hi_closed ? *b.hi : step(*b.hi, -inf)});
+    bounded += !ends.empty();
+    for (const auto& [outside, inside] : ends) {
+      // numerics.cells beyond its cap also says the memory it would need, before ": allowed"
+      expect_refused(key, text(outside), key + " = " + printed(outside) + " is out of range", ": allowed " + allowed);
+      const std::string at_bound = file_error(key, text(inside));
+      EXPECT_EQ(at_bound.find("is out of range: allowed " + allowed), std::string::npos)
+          << key << " = " << text(inside) << " is inside " << allowed << " but: " << at_bound;
+    }
+  }
+  EXPECT_GE(bounded, 25);  // the test did read the ranges (25 keys have one today)
+}
+
+TEST(EveryKey, MisspelledKeySuggestsIt) {
+  for (const auto& key : scenario_keys()) {
+    const std::string typo = key + "x";
+    EXPECT_EQ(file_error(typo, "1"), "s.toml: unknown key '" + typo + "' (did you mean '" + key + "'?)");
+    EXPECT_EQ(set_error(typo, "1"), "--set " + typo + ": unknown key '" + typo + "' (did you mean '" + key + "'?)");
+  }
+}
+
+TEST(EveryKey, KeyInTheWrongTableSuggestsOneWithItsName) {
+  const auto keys = scenario_keys();
+  for (const auto& key : keys) {
+    const std::string other = section(key) == "output" ? "channel" : "output";
+    const std::string wrong = other + "." + name(key);
+    if (std::find(keys.begin(), keys.end(), wrong) != keys.end()) continue;  // both tables have it
+    const std::string message = file_error(wrong, "1");
+    const std::regex hint("s\\.toml: unknown key '" + wrong + "' \\(did you mean '([a-z_]+)\\." + name(key) + "'\\?\\)");
+    EXPECT_TRUE(std::regex_match(message, hint)) << message;
+  }
+}
+
+TEST(EveryKey, TablesMustBeTables) {
+  for (const auto& key : scenario_keys()) {
+    const std::string table = section(key);
+    try {
+      parse_scenario(table + " = 1", "s.toml");
+      ADD_FAILURE() << table;
+    } catch (const ScenarioError& e) {
+      EXPECT_EQ(std::string(e.what()), "s.toml: " + table + " must be a table, got integer 1");
+    }
+  }
+}
+
+// --- the relations between keys and the cases the issue names ---
+
+TEST(BadInput, RelationsNameTheKeyAndWhatIsAllowed) {
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"[material]\ninternal_friction = 20\nbed_friction = 25",
+       "s.toml: material.bed_friction = 25 exceeds material.internal_friction = 20: the Savage-Hutter earth pressure "
+       "coefficient is complex for delta > phi; allowed 0 <= bed_friction <= internal_friction"},
+      {"[inflow]\nvolume = 0",
+       "s.toml: inflow.volume = 0 is out of range with boundary.upstream = \"inflow\": allowed volume > 0 (litres)"},
+      {"[initial]\nkind = \"block\"\nfrom = 0.5\nto = 1.0",
+       "s.toml: initial.depth = 0 is out of range for a block: allowed depth > 0"},
+      {"[output]\nt_end = 2\ntimes = [1, 3]",
+       "s.toml: output.times[1] = 3 is out of range: allowed strictly increasing times with 0 <= t <= output.t_end = 2"},
+      {"[output]\ntimes = [1, 1]",
+       "s.toml: output.times[1] = 1 is not later than the time before: allowed strictly increasing times with 0 <= t "
+       "<= output.t_end = 10"},
+      {"[output]\ntimes = []", "s.toml: output.times must not be empty; omit it for the paper's panel times"},
+      {"[inflow]\nmaterials = [{name = \"a\", volume = 5}]\nvolume = 6",
+       "s.toml: inflow.materials add up to 5 l but inflow.volume = 6 l: allowed volumes that sum to inflow.volume "
+       "(omit inflow.volume to take the sum)"},
+  };
+  for (const auto& [text, message] : cases) {
+    try {
+      parse_scenario(text, "s.toml");
+      ADD_FAILURE() << text;
+    } catch (const ScenarioError& e) {
+      EXPECT_EQ(std::string(e.what()), message);
+    }
+  }
+  // the relation names the --set key that broke it
+  try {
+    parse_scenario("", "s.toml", {"output.t_end=0.5", "output.times=[0.25, 1.0]"});
+    ADD_FAILURE();
+  } catch (const ScenarioError& e) {
+    EXPECT_TRUE(starts_with(e.what(), "--set output.times: output.times[1] = 1 is out of range")) << e.what();
+  }
+}
+
+TEST(BadInput, LongRunWithoutTimes) {
+  // the default output.times are the paper's panels, one every 0.2655 s: a t_end of 1e9 s would make
+  // 3.8e9 of them (this used to run out of memory, and t_end = inf or nan never returned)
+  try {
+    parse_scenario("[output]\nt_end = 1e9", "s.toml");
+    ADD_FAILURE();
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "s.toml: output.t_end = 1000000000 without output.times would take more than 10000 snapshots at the "
+              "paper's panel times (one every 0.2655 s): allowed t_end <= 2655.469 without output.times; give "
+              "output.times");
+  }
+  for (const char* t_end : {"inf", "nan"}) {
+    try {
+      parse_scenario("", "s.toml", {std::string("output.t_end=") + t_end});
+      ADD_FAILURE();
+    } catch (const ScenarioError& e) {
+      EXPECT_EQ(std::string(e.what()), "--set output.t_end: output.t_end = " + std::string(t_end) +
+                                           " is not a finite number: allowed t_end > 0");
+    }
+  }
+  EXPECT_EQ(parse_scenario("[output]\nt_end = 1e9\ntimes = [1e9]").output.times, std::vector<double>{1e9});
+  EXPECT_EQ(parse_scenario("[output]\nt_end = 2655").output.times.size(), 9998u);
+}
+
+TEST(BadInput, MalformedTomlGivesLineAndColumn) {
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"[numerics]\ncells = 100\ncfl = = 0.4\n", "s.toml:3:7: TOML syntax error: "},
+      {"[numerics\ncells = 100\n", "s.toml:1:10: TOML syntax error: "},
+      {"[output]\ntimes = [1.0, 2.0\n", "s.toml:2:19: TOML syntax error: "},
+      {"[channel]\nlength = 2.0\nlength = 3.0\n", "s.toml:3:10: TOML syntax error: "},
+      {"[channel]\nslope = \"50\n", "s.toml:2:12: TOML syntax error: "},
+  };
+  for (const auto& [text, prefix] : cases) {
+    try {
+      parse_scenario(text, "s.toml");
+      ADD_FAILURE() << text;
+    } catch (const ScenarioError& e) {
+      EXPECT_TRUE(starts_with(e.what(), prefix)) << e.what();
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+    }
+  }
+}
