@@ -8,7 +8,7 @@ from typing import Iterator, Mapping
 import numpy as np
 
 from . import _core
-from .scenario import Scenario
+from .scenario import Scenario, ScenarioError
 
 __all__ = ["Result", "Series", "load"]
 
@@ -167,6 +167,11 @@ class Result:
 
 
 def load(path: str | os.PathLike) -> Result:
-    """Read a result file written by ``chute_sim run`` or :meth:`Result.save`; raises OutputError."""
+    """Read a result file written by ``chute_sim run`` or :meth:`Result.save`; raises OutputError for
+    anything else (missing, truncated, damaged, foreign, or holding a scenario this version cannot read)."""
     data = _core.load(path)
-    return Result(data, Scenario.from_text(data["scenario"], os.fspath(path)))
+    try:
+        scenario = Scenario.from_text(data["scenario"], os.fspath(path))
+    except ScenarioError as e:
+        raise _core.OutputError(f"cannot read '{os.fspath(path)}': the scenario it holds is not valid: {e}") from None
+    return Result(data, scenario)

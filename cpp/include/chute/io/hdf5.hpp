@@ -12,11 +12,19 @@
 /// Not thread-safe: the serial HDF5 library must not be used from two threads at once.
 #pragma once
 
+#include <fcntl.h>
 #include <hdf5.h>
 #include <hdf5_hl.h>
+#include <poll.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -26,6 +34,7 @@
 #include <utility>
 #include <vector>
 
+#include "chute/resources.hpp"
 #include "chute/result.hpp"
 
 namespace chute {
@@ -290,7 +299,10 @@ inline std::string get_string(hid_t obj, const char* name) {
     H5free_memory(p);
     return s;
   }
-  std::string s(H5Tget_size(ftype), '\0');
+  const std::size_t size = H5Tget_size(ftype);
+  if (size == 0 || size > (std::size_t(1) << 30)) throw std::runtime_error(what + ": a fixed length of " +
+                                                                          std::to_string(size) + " bytes");
+  std::string s(size, '\0');
   check(H5Aread(a, mtype, s.data()), what);
   s.resize(std::strlen(s.c_str()));  // fixed-length strings may be NUL-padded
   return s;
@@ -315,6 +327,18 @@ inline double get_double(hid_t obj, const char* name) {
   return v;
 }
 
+/// The number of values in `space`, refused before allocating them if 8 bytes each cannot fit in the
+/// memory left (a foreign or damaged file may declare any shape).
+inline std::size_t fitting_points(hid_t space, const std::string& path, const std::string& what) {
+  const hssize_t points = H5Sget_simple_extent_npoints(space);
+  if (points < 0) fail(what);
+  if (const AvailableMemory have = available_memory(); 8.0 * double(points) > have.bytes)
+    throw std::runtime_error("dataset '" + path + "' has " + std::to_string(points) + " values (" +
+                             bytes_text(8.0 * double(points)) + "), more than the " + bytes_text(have.bytes) +
+                             " available (limited by " + have.limit + ")");
+  return std::size_t(points);
+}
+
 /// Read a numeric dataset of the given rank as float64; shape goes to dims.
 inline std::vector<double> get_dataset(hid_t loc, const std::string& path, const char* name, int rank,
                                        std::vector<hsize_t>& dims) {
@@ -331,7 +355,7 @@ inline std::vector<double> get_dataset(hid_t loc, const std::string& path, const
                              std::to_string(rank));
   dims.assign(std::size_t(rank), 0);
   check(H5Sget_simple_extent_dims(space, dims.data(), nullptr), what);
-  std::vector<double> v(std::size_t(H5Sget_simple_extent_npoints(space)));
+  std::vector<double> v(fitting_points(space, path, what));
   if (!v.empty()) check(H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), what);
   return v;
 }
@@ -343,7 +367,7 @@ inline void read_strata(hid_t file, Result& r) {
   Handle ftype(H5Dget_type(m), H5Tclose, what);
   if (H5Tget_class(ftype) != H5T_STRING || !H5Tis_variable_str(ftype) || H5Sget_simple_extent_ndims(space) != 1)
     throw std::runtime_error("dataset 'material' is not a list of names");
-  std::vector<char*> names(std::size_t(H5Sget_simple_extent_npoints(space)));
+  std::vector<char*> names(fitting_points(space, "material", what));
   const Handle type = utf8_string_type();
   if (!names.empty()) check(H5Dread(m, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, names.data()), what);
   for (char* n : names) r.materials.emplace_back(n ? n : "");
@@ -422,18 +446,100 @@ inline void write_result(const std::string& path, const Result& r, const std::st
   }
 }
 
-/// Read a file written by write_result. Anything else (missing, truncated, not HDF5, missing
-/// datasets or attributes) throws OutputError naming the path and the problem.
+namespace h5detail {
+
+inline Result read_file(const std::string& path) {
+  QuietErrors quiet;
+  if (H5Fis_hdf5(path.c_str()) <= 0) fail("not an HDF5 file");
+  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "cannot open as HDF5");
+  return read_contents(file);
+}
+
+/// Seconds a trial read may take: generous for the file's size (a damaged file can make HDF5 loop).
+inline double trial_seconds(std::uintmax_t bytes) { return 5.0 + double(bytes) / 20e6; }
+
+/// Reads `path` once in a child process and returns why that failed, or "" if it worked (or no child
+/// could be made). HDF5 1.10 can crash or loop on a damaged file (a global heap object whose size
+/// runs past its buffer: H5HG_read, found by tests/python/test_load_fuzz.py); in the child a crash
+/// or a read past `seconds` becomes a message instead of the end of the caller.
+inline std::string trial_read(const std::string& path, double seconds) {
+  int fds[2];
+  if (::pipe(fds) != 0) return "";
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]), ::close(fds[1]);
+    return "";
+  }
+  if (pid == 0) {  // the child: no core file, no crash report (Python's faulthandler), no atexit handlers
+    ::close(fds[0]);
+    const rlimit no_core{0, 0};
+    ::setrlimit(RLIMIT_CORE, &no_core);
+    for (int sig : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) std::signal(sig, SIG_DFL);
+    if (const int null = ::open("/dev/null", O_WRONLY); null >= 0) ::dup2(null, STDERR_FILENO), ::close(null);
+    std::string why;
+    try {
+      read_file(path);
+    } catch (const std::exception& e) {
+      why = e.what();
+      if (why.empty()) why = "unknown error";
+    }
+    for (std::size_t done = 0; done < why.size();) {
+      const ssize_t n = ::write(fds[1], why.data() + done, why.size() - done);
+      if (n <= 0) break;
+      done += std::size_t(n);
+    }
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  std::string why;
+  bool timed_out = false;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  for (char buf[4096];;) {  // until the child closes the pipe (it ended) or the deadline
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    pollfd p{fds[0], POLLIN, 0};
+    const int ready = left.count() > 0 ? ::poll(&p, 1, int(std::min<long long>(left.count(), 1000))) : 0;
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready == 0 && left.count() <= 0) {
+      timed_out = true;
+      break;
+    }
+    if (ready <= 0) continue;
+    const ssize_t n = ::read(fds[0], buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    why.append(buf, std::size_t(n));
+  }
+  ::close(fds[0]);
+  if (timed_out) ::kill(pid, SIGKILL);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (timed_out)
+    return "HDF5 did not finish reading it in " + std::to_string(std::lround(seconds)) + " s; the file is damaged";
+  if (WIFSIGNALED(status))
+    return std::string("HDF5 crashed reading it (") + ::strsignal(WTERMSIG(status)) + "); the file is damaged";
+  return why;
+}
+
+}  // namespace h5detail
+
+/// Read a file written by write_result. Anything else (missing, truncated, damaged, not HDF5, missing
+/// datasets or attributes) throws OutputError naming the path and the problem. The file is read
+/// first in a child process (h5detail::trial_read), so that a file that crashes HDF5 or makes it
+/// loop is an OutputError too; a good file is read twice.
 inline Result read_result(const std::string& path) {
   using namespace h5detail;
   try {
+    namespace fs = std::filesystem;
     std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) throw std::runtime_error("no such file");
-    if (std::filesystem::is_directory(path, ec)) throw std::runtime_error("it is a folder");
-    QuietErrors quiet;
-    if (H5Fis_hdf5(path.c_str()) <= 0) fail("not an HDF5 file");
-    Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "cannot open as HDF5");
-    return read_contents(file);
+    const fs::file_status status = fs::status(path, ec);
+    if (!fs::exists(status)) throw std::runtime_error("no such file");
+    if (fs::is_directory(status)) throw std::runtime_error("it is a folder");
+    if (!fs::is_regular_file(status)) throw std::runtime_error("not a regular file");
+    const std::uintmax_t size = fs::file_size(path, ec);
+    if (const std::string why = trial_read(path, trial_seconds(ec ? 0 : size)); !why.empty())
+      throw std::runtime_error(why);
+    return read_file(path);
   } catch (const std::exception& e) {
     throw OutputError("cannot read '" + path + "': " + e.what());
   }
