@@ -1,0 +1,284 @@
+"""Bad input, for every scenario key (parametrised over chute.scenario_keys(), so a new key is covered):
+the CLI exits 2 with one line naming the file, the key and what is allowed, writes nothing, and the
+Python API raises chute.ScenarioError (a ValueError) with the same text. Then the cases between keys,
+malformed TOML, the memory a run needs, and output paths that cannot be written."""
+
+import math
+import os
+import re
+import resource
+import subprocess
+import sys
+import textwrap
+
+import pytest
+
+import chute
+from chute import cli
+from conftest import installed_program
+
+CHUTE_SIM = installed_program("chute_sim")
+KEYS = chute.scenario_keys()
+DEFAULTS = {f"{section}.{name}": value for section, table in chute.Scenario.default().to_dict().items()
+            for name, value in table.items()}
+
+
+def bad_values(key):
+    """(TOML text, what the message must say) for values of `key` that are always wrong."""
+    default = DEFAULTS[key]
+    wrong = "1" if isinstance(default, bool) else "true"
+    cases = [(wrong, f"{key} must be "), ("{ a = 1 }", f"{key} must be ")]
+    if isinstance(default, float):
+        cases += [(v, f"{key} = {v} is not a finite number: allowed ") for v in ("nan", "inf", "-inf")]
+    if isinstance(default, int) and not isinstance(default, bool):
+        cases += [("nan", f"{key} must be an integer, got floating-point nan"), ("2.5", f"{key} must be an integer")]
+    if isinstance(default, str):
+        cases += [('"no-such-thing"', f'{key} = "no-such-thing" is not ')]
+    return cases
+
+
+CASES = [(key, value, what) for key in KEYS for value, what in bad_values(key)]
+IDS = [f"{key}={value}" for key, value, _ in CASES]
+
+
+def scenario_file(tmp_path, key, value):
+    section, name = key.split(".")
+    path = tmp_path / "bad.toml"
+    path.write_text(f"[{section}]\n{name} = {value}\n")
+    return path
+
+
+def python_error(path, overrides=()):
+    with pytest.raises(chute.ScenarioError) as info:
+        chute.Scenario.from_toml(path, overrides)
+    assert isinstance(info.value, ValueError)
+    return str(info.value)
+
+
+def test_every_key_has_a_default_of_a_known_type():
+    for key in KEYS:
+        assert isinstance(DEFAULTS[key], (bool, int, float, str, list)), key
+
+
+@pytest.mark.parametrize("key, value, what", CASES, ids=IDS)
+def test_python_api_names_the_file_the_key_and_what_is_allowed(key, value, what, tmp_path):
+    path = scenario_file(tmp_path, key, value)
+    message = python_error(path)
+    assert message.startswith(f"{path}: {what}"), message
+    assert "\n" not in message
+    assert "allowed" in message or " must be " in message
+    # the same value through an override names the override
+    assert python_error(tmp_path / "bad.toml", [f"{key}={value}"]).startswith(f"--set {key}: {what}")
+
+
+@pytest.mark.skipif(CHUTE_SIM is None, reason="chute_sim is not installed")
+@pytest.mark.parametrize("key, value, what", CASES[::2], ids=IDS[::2])
+def test_chute_sim_prints_the_same_one_line_and_writes_nothing(key, value, what, tmp_path):
+    path = scenario_file(tmp_path, key, value)
+    out = tmp_path / "out.h5"
+    done = subprocess.run([CHUTE_SIM, "run", str(path), "-o", str(out)], capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2
+    assert done.stderr == f"chute_sim: {python_error(path)}\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.toml"]
+    check = subprocess.run([CHUTE_SIM, "check", str(path)], capture_output=True, text=True, timeout=60)
+    assert check.returncode == 2 and check.stderr == done.stderr and check.stdout == ""
+
+
+@pytest.mark.parametrize("key, value, what", CASES[1::2], ids=IDS[1::2])
+def test_chute_command_prints_the_same_one_line_and_writes_nothing(key, value, what, tmp_path, capsys):
+    path = scenario_file(tmp_path, key, value)
+    assert cli.main(["run", str(path), "-o", str(tmp_path / "out.h5")]) == 2
+    assert capsys.readouterr().err == f"chute: {python_error(path)}\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.toml"]
+
+
+@pytest.mark.parametrize("key", KEYS)
+def test_misspelled_key_suggests_it(key, tmp_path):
+    section, name = key.split(".")
+    path = tmp_path / "typo.toml"
+    path.write_text(f"[{section}]\n{name}x = 1\n")
+    assert python_error(path) == f"{path}: unknown key '{key}x' (did you mean '{key}'?)"
+    with pytest.raises(chute.ScenarioError, match=re.escape(f"(did you mean '{key}'?)")):
+        chute.Scenario.default().with_values({f"{key}x": 1})
+
+
+def parse_allowed(allowed, leaf):
+    """(lo, lo_closed, hi, hi_closed) of "0 < cfl <= 0.5", "width > 0", "any finite velocity"."""
+    n = r"(-?[0-9.e+-]+)"
+    if m := re.fullmatch(rf"{n} (<=?) {leaf} (<=?) {n}", allowed):
+        return float(m[1]), m[2] == "<=", float(m[4]), m[3] == "<="
+    if m := re.fullmatch(rf"{leaf} (>=?) {n}", allowed):
+        return float(m[2]), m[1] == ">=", None, False
+    if m := re.fullmatch(rf"{leaf} (<=?) {n}", allowed):
+        return None, False, float(m[2]), m[1] == "<="
+    assert allowed == f"any finite {leaf}", allowed
+    return None, False, None, False
+
+
+@pytest.mark.parametrize("key", [k for k in KEYS if isinstance(DEFAULTS[k], float)])
+def test_advertised_range_is_enforced_just_outside(key):
+    """The range a key advertises (read from its NaN message) is refused just outside each bound,
+    through Scenario.with_values (so Python floats cross as TOML text exactly)."""
+    with pytest.raises(chute.ScenarioError) as info:
+        chute.Scenario.default().with_values({key: math.nan})
+    allowed = str(info.value).split(": allowed ", 1)[1]
+    lo, lo_closed, hi, hi_closed = parse_allowed(allowed, key.split(".")[1])
+    outside = []
+    if lo is not None:
+        outside.append(math.nextafter(lo, -math.inf) if lo_closed else lo)
+    if hi is not None:
+        outside.append(math.nextafter(hi, math.inf) if hi_closed else hi)
+    for value in outside:
+        with pytest.raises(chute.ScenarioError, match=re.escape(f"is out of range: allowed {allowed}")):
+            chute.Scenario.default().with_values({key: value})
+
+
+# --- between keys, and the cases the issue names ---
+
+@pytest.mark.parametrize("text, message", [
+    ("[output]\ntimes = []", "output.times must not be empty; omit it for the paper's panel times"),
+    ("[output]\ntimes = [1.0, 0.5]", "output.times[1] = 0.5 is not later than the time before: allowed strictly "
+                                     "increasing times with 0 <= t <= output.t_end = 10"),
+    ("[output]\ntimes = [1.0, 1.0]", "output.times[1] = 1 is not later than the time before"),
+    ("[output]\nt_end = 2.0\ntimes = [1.0, 2.5]", "output.times[1] = 2.5 is out of range: allowed strictly "
+                                                  "increasing times with 0 <= t <= output.t_end = 2"),
+    ("[output]\nt_end = 1e9", "output.t_end = 1000000000 without output.times would take more than 10000 snapshots"),
+    ("[inflow]\nvolume = 0", 'inflow.volume = 0 is out of range with boundary.upstream = "inflow": allowed volume > 0'),
+    ("[inflow]\nvolume = 0.0\n[boundary]\nupstream = \"inflow\"", "inflow.volume = 0 is out of range"),
+    ("[material]\ninternal_friction = 30\nbed_friction = 31",
+     "material.bed_friction = 31 exceeds material.internal_friction = 30: the Savage-Hutter earth pressure "
+     "coefficient is complex for delta > phi; allowed 0 <= bed_friction <= internal_friction"),
+    ('[initial]\nkind = "block"\nfrom = 0.2\nto = 0.4', "initial.depth = 0 is out of range for a block: allowed depth > 0"),
+    ('[initial]\nkind = "dam-break"', "initial.depth_left = 0 and initial.depth_right = 0: a dam break needs material "
+                                      "on one side; allowed depth_left > 0 or depth_right > 0"),
+    ("[numerics]\ncells = 300000000", "numerics.cells = 300000000 is out of range (about 386 GB of memory: "),
+    ("[channel]\nlenght = 2.0", "unknown key 'channel.lenght' (did you mean 'channel.length'?)"),
+    ("[output]\nkind = \"dry\"", "unknown key 'output.kind' (did you mean 'initial.kind'?)"),
+    ("[numerical]\ncfl = 0.4", "unknown key 'numerical.cfl' (did you mean 'numerics.cfl'?)"),
+])
+def test_relations_and_named_cases(text, message, tmp_path):
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    assert python_error(path).startswith(f"{path}: {message}")
+
+
+@pytest.mark.parametrize("text, where", [
+    ("[numerics]\ncells = 100\ncfl = = 0.4\n", "3:7"),
+    ("[numerics\ncells = 100\n", "1:10"),
+    ('[channel]\nslope = "50\n', "2:12"),
+    ("[channel]\nlength = 2.0\nlength = 3.0\n", "3:10"),
+    ("\x00", "1:1"),
+])
+def test_malformed_toml_says_line_and_column(text, where, tmp_path):
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    message = python_error(path)
+    assert message.startswith(f"{path}:{where}: TOML syntax error: ") and "\n" not in message
+    if CHUTE_SIM:
+        done = subprocess.run([CHUTE_SIM, "check", str(path)], capture_output=True, text=True, timeout=60)
+        assert (done.returncode, done.stderr) == (2, f"chute_sim: {message}\n")
+
+
+def test_not_utf8_is_a_scenario_error(tmp_path):
+    path = tmp_path / "latin1.toml"
+    path.write_bytes(b"# \xe9\n")
+    assert python_error(path).startswith(f"{path}: cannot read the scenario file")
+
+
+# --- the memory a run needs (resources.hpp), checked against a process limit so the test does not depend
+# on this machine's memory: with ulimit -v at 1.5 GB, 20 million cells (about 26 GB) cannot fit ---
+
+LIMIT = int(1.5e9)
+
+
+def limited():
+    resource.setrlimit(resource.RLIMIT_AS, (LIMIT, resource.getrlimit(resource.RLIMIT_AS)[1]))
+
+
+@pytest.mark.skipif(CHUTE_SIM is None, reason="chute_sim is not installed")
+@pytest.mark.xfail(strict=True, reason="chute_sim run does not call chute::check_memory yet (one line, lead's file)")
+def test_chute_sim_refuses_a_grid_that_cannot_fit_before_allocating(tmp_path):
+    out = tmp_path / "out.h5"
+    done = subprocess.run([CHUTE_SIM, "run", os.devnull, "-o", str(out), "--set", "numerics.cells=20000000"],
+                          capture_output=True, text=True, timeout=120, preexec_fn=limited)
+    assert done.returncode == 2, done.stderr
+    assert re.fullmatch(r"chute_sim: --set numerics.cells: numerics.cells = 20000000 needs about 2\d GB of memory "
+                        r"\(.*\), more than the .* available \(limited by ulimit -v\): allowed cells <= \d+ .*\n",
+                        done.stderr), done.stderr
+    assert not out.exists()
+
+
+@pytest.mark.xfail(strict=True, reason="chute.run does not call chute::check_memory yet (one line in bindings.cpp)")
+def test_python_run_refuses_a_grid_that_cannot_fit_before_allocating():
+    code = textwrap.dedent(f"""
+        import resource, sys, chute
+        resource.setrlimit(resource.RLIMIT_AS, ({LIMIT}, resource.getrlimit(resource.RLIMIT_AS)[1]))
+        try:
+            chute.run(chute.Scenario.default().with_values({{"numerics.cells": 20_000_000}}))
+        except chute.ScenarioError as e:
+            print(e)
+            sys.exit(3)
+        except MemoryError as e:
+            print("MemoryError", e)
+    """)
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 3, done.stdout + done.stderr
+    assert done.stdout.startswith("--set numerics.cells: numerics.cells = 20000000 needs about ")
+    assert "(limited by ulimit -v)" in done.stdout
+
+
+# --- output paths that cannot be written: refused before the run (a run of hours here: the timeout
+# would stop a program that started it), and nothing is left behind ---
+
+LONG_RUN = ["--set", "numerics.cells=100000", "--set", "output.t_end=100.0"]
+UNWRITABLE_FOR_ROOT = "/proc/self/out.h5"  # procfs refuses new files even to root
+
+
+def refused(argv, cwd):
+    done = subprocess.run(argv, capture_output=True, text=True, timeout=60, cwd=cwd)
+    assert done.returncode == 1, done.stderr
+    assert len(done.stderr.splitlines()) == 1 and "Traceback" not in done.stderr
+    return done.stderr
+
+
+def programs():
+    progs = [[sys.executable, "-m", "chute.cli"]]
+    return progs + [[CHUTE_SIM]] if CHUTE_SIM else progs
+
+
+@pytest.mark.parametrize("program", programs(), ids=lambda p: os.path.basename(p[-1]))
+def test_output_in_a_missing_folder_is_refused_before_the_run(program, tmp_path):
+    err = refused(program + ["run", os.devnull, "-o", "no/such/folder/out.h5"] + LONG_RUN, tmp_path)
+    assert err.endswith(": cannot write 'no/such/folder/out.h5': folder 'no/such/folder' does not exist\n")
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("program", programs(), ids=lambda p: os.path.basename(p[-1]))
+def test_output_in_an_unwritable_folder_is_refused_before_the_run(program, tmp_path):
+    if os.access(os.path.dirname(UNWRITABLE_FOR_ROOT), os.W_OK):
+        pytest.skip(f"{os.path.dirname(UNWRITABLE_FOR_ROOT)} is writable here")
+    err = refused(program + ["run", os.devnull, "-o", UNWRITABLE_FOR_ROOT] + LONG_RUN, tmp_path)
+    assert err.endswith(f": cannot write '{UNWRITABLE_FOR_ROOT}': folder '/proc/self' is not writable\n")
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root writes into a read-only folder (mode 0555) anyway; "
+                                              "the /proc/self case above covers root")
+@pytest.mark.parametrize("program", programs(), ids=lambda p: os.path.basename(p[-1]))
+def test_output_in_a_read_only_folder_is_refused_before_the_run(program, tmp_path):
+    folder = tmp_path / "read-only"
+    folder.mkdir()
+    folder.chmod(0o555)
+    try:
+        err = refused(program + ["run", os.devnull, "-o", str(folder / "out.h5")] + LONG_RUN, tmp_path)
+        assert err.endswith(f"folder '{folder}' is not writable\n")
+        assert list(folder.iterdir()) == []
+    finally:
+        folder.chmod(0o755)
+
+
+def test_check_writable_from_python(tmp_path):
+    with pytest.raises(chute.OutputError, match="folder .* does not exist"):
+        chute._core.check_writable(tmp_path / "missing" / "out.h5")
+    with pytest.raises(chute.OutputError, match="it is a folder"):
+        chute._core.check_writable(tmp_path)
+    chute._core.check_writable(tmp_path / "fine.h5")
