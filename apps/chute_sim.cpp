@@ -111,6 +111,7 @@ int run(RunOptions o) {
                                  "; allowed: the same scenario, or none");
     source = o.restart;
   }
+  chute::check_memory(s, source.empty() ? "<defaults>" : source, o.overrides);  // before allocating the grid
   if (o.checkpoint.empty()) o.checkpoint = default_checkpoint(o.out);
   chute::check_writable(o.out);  // refuse before spending the run
   if (s.output.checkpoint_interval > 0 || s.output.checkpoint_steps > 0) chute::check_writable(o.checkpoint);
@@ -170,6 +171,7 @@ int run(RunOptions o) {
 
 int check(const std::string& path, const std::vector<std::string>& overrides, bool print) {
   const chute::Scenario s = read_scenario(path, overrides);
+  chute::check_memory(s, path.empty() ? "<defaults>" : path, overrides);  // refuse a grid this machine cannot hold
   if (print)
     std::cout << chute::to_toml(s);
   else
@@ -181,6 +183,7 @@ int check(const std::string& path, const std::vector<std::string>& overrides, bo
 /// Runs the scenario `repeat` times and reports the median wall and CPU times and cell-steps per second.
 int bench(const std::string& path, const std::vector<std::string>& overrides, int repeat) {
   const chute::Scenario s = read_scenario(path, overrides);
+  chute::check_memory(s, path.empty() ? "<defaults>" : path, overrides);  // refuse a grid this machine cannot hold
   std::vector<double> seconds, cpu;
   long long steps = 0;
   for (int r = 0; r < repeat; ++r) {

@@ -28,7 +28,7 @@ cmake -S . -B build/fuzz -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelW
   -DCHUTE_BUILD_TESTS=OFF -DCHUTE_BUILD_APPS=OFF -DCHUTE_BUILD_PYTHON=OFF -DCHUTE_BUILD_FUZZ=ON >/dev/null
 cmake --build build/fuzz -j "$jobs" --target fuzz_scenario
 fuzzer=build/fuzz/fuzz_scenario
-# -timeout: one input may take 10 s at most (the slowest legitimate one, t_end = 1e4 with its 37 663
+# -timeout: one input may take 10 s at most (the slowest legitimate one, t_end = 2655 s with its 10 000
 # default snapshots written and read back, takes about 2 s); -rss_limit_mb: no input may need 2 GB.
 limits=(-timeout=10 -rss_limit_mb=2048)
 

@@ -155,6 +155,7 @@ py::dict execute(chute::Simulation& sim, const std::string& checkpoint, chute::R
 py::dict run(const std::string& text, const std::string& source, const std::vector<std::string>& overrides,
              const std::optional<py::object>& h0, const std::optional<py::object>& u0, const std::string& checkpoint) {
   const chute::Scenario s = chute::parse_scenario(text, source, overrides);
+  chute::check_memory(s, source, overrides);  // before the Simulation allocates anything
   if (h0.has_value() != u0.has_value()) throw py::value_error("give both initial h and u, or neither");
   chute::Simulation sim = h0 ? chute::Simulation(s, chute::initial_state(s, to_eigen(*h0, "h"), to_eigen(*u0, "u")))
                              : chute::Simulation(s);
@@ -164,6 +165,7 @@ py::dict run(const std::string& text, const std::string& source, const std::vect
 py::dict resume(const std::string& path, const std::string& checkpoint) {
   chute::Checkpoint start = chute::read_checkpoint(path);
   const chute::Scenario s = chute::parse_scenario(start.result.scenario_toml, path + " (scenario of the checkpoint)");
+  chute::check_memory(s, path);
   const auto make_simulation = [&] {
     try {
       return chute::Simulation(s, start.resume);

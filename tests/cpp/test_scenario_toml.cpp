@@ -238,7 +238,7 @@ TEST(ScenarioToml, RangeErrors) {
       {"[numerics]\ncells = 5", "s.toml: numerics.cells = 5 is out of range: allowed 10 <= cells <= 200000000"},
       {"[numerics]\ncfl = 0.7", "s.toml: numerics.cfl = 0.7 is out of range: allowed 0 < cfl <= 0.5"},
       {"[numerics]\ndry_depth = 1", "s.toml: numerics.dry_depth = 1 is out of range: allowed 0 < dry_depth < 1"},
-      {"[output]\nt_end = 0", "s.toml: output.t_end = 0 is out of range: allowed 0 < t_end <= 10000"},
+      {"[output]\nt_end = 0", "s.toml: output.t_end = 0 is out of range: allowed t_end > 0"},
       {"[output]\nseries_interval = -0.1",
        "s.toml: output.series_interval = -0.1 is out of range: allowed series_interval >= 0"},
   };
@@ -248,7 +248,9 @@ TEST(ScenarioToml, RangeErrors) {
 
 TEST(ScenarioToml, TooManyCellsSaysTheMemory) {
   const std::string message = error_of("[numerics]\ncells = 300000000");
-  EXPECT_NE(message.find("numerics.cells = 300000000 is out of range (about 233 GB of memory"), std::string::npos)
+  EXPECT_NE(message.find("numerics.cells = 300000000 is out of range (about 386 GB of memory: 41 GB for the grid, "
+                         "346 GB for 36 snapshots, 513 kB for the series)"),
+            std::string::npos)
       << message;
   EXPECT_NE(message.find("allowed 10 <= cells <= 200000000"), std::string::npos) << message;
   EXPECT_NE(error_of("[numerics]\ncells = 5000000000").find("allowed 10 <= cells <= 200000000"), std::string::npos);
@@ -384,14 +386,15 @@ TEST(ScenarioToml, MessagesStayOnOneLineForKeysWithNewlines) {
 
 TEST(ScenarioToml, TEndIsCheckedBeforeThePanelTimesAreCounted) {
   // t_end = inf counted panel times forever; a huge t_end allocated them all before any check
-  EXPECT_EQ(error_of("[output]\nt_end = inf"),
-            "s.toml: output.t_end = inf is not a finite number: allowed 0 < t_end <= 10000");
-  EXPECT_EQ(error_of("[output]\nt_end = 1e300"),
-            "s.toml: output.t_end = 1e+300 is out of range: allowed 0 < t_end <= 10000");
+  EXPECT_EQ(error_of("[output]\nt_end = inf"), "s.toml: output.t_end = inf is not a finite number: allowed t_end > 0");
   EXPECT_EQ(error_of("", {"output.t_end=nan"}),
-            "--set output.t_end: output.t_end = nan is not a finite number: allowed 0 < t_end <= 10000");
-  EXPECT_EQ(parse_scenario("[output]\nt_end = 1e4").output.times, paper_panel_times(1e4));
-  EXPECT_EQ(parse_scenario("[output]\nt_end = 5e3\ntimes = [1]").output.times, (std::vector<double>{1.0}));
+            "--set output.t_end: output.t_end = nan is not a finite number: allowed t_end > 0");
+  const std::string huge = error_of("[output]\nt_end = 1e300");
+  EXPECT_NE(huge.find("output.t_end = 1e+300 without output.times would take more than 10000 snapshots"),
+            std::string::npos)
+      << huge;
+  EXPECT_EQ(parse_scenario("[output]\nt_end = 2000").output.times, paper_panel_times(2000));
+  EXPECT_EQ(parse_scenario("[output]\nt_end = 1e300\ntimes = [1]").output.times, (std::vector<double>{1.0}));
 }
 
 TEST(ScenarioToml, MalformedTableHeadersAreSyntaxErrors) {
