@@ -124,7 +124,9 @@ TEST(EveryKey, HasAKnownType) {
     EXPECT_TRUE(t == toml::node_type::floating_point || t == toml::node_type::integer ||
                 t == toml::node_type::boolean || t == toml::node_type::string || t == toml::node_type::array)
         << key << " has a default of a type this file has no bad values for: " << t;
-    if (t == toml::node_type::array) EXPECT_TRUE(non_finite_arrays().count(key)) << "add a case for " << key;
+    if (t == toml::node_type::array) {
+      EXPECT_TRUE(non_finite_arrays().count(key)) << "add a case for " << key;
+    }
   }
 }
 

@@ -166,7 +166,9 @@ TEST_P(ExactConvergence, SimpleWaveOnAnInclinedBedWithFriction) {
   // every TVD limiter clips the moving crest: L-infinity between first and second order (measured
   // 1.2-1.6; superbee once 0.46, on 200 -> 400 cells)
   for (std::size_t k = 1; k <= last; ++k) {
-    if (limiter != "superbee") EXPECT_GT(q[k], 1.1) << limiter << " Linf, refinement " << k;
+    if (limiter != "superbee") {
+      EXPECT_GT(q[k], 1.1) << limiter << " Linf, refinement " << k;
+    }
     EXPECT_LT(q[k], 1.9) << limiter << " Linf, refinement " << k;
   }
   EXPECT_GT(std::log2(linf.front() / linf.back()) / last, 1.1) << limiter << ": mean Linf order";
