@@ -7,7 +7,7 @@
 #include <limits>
 #include <map>
 #include <optional>
-#include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -77,17 +77,19 @@ struct Bounds {
 };
 
 Bounds parse_allowed(const std::string& allowed, const std::string& leaf) {
-  static const std::string number = R"(([-+0-9.e]+|inf))";
-  const std::regex both("^" + number + " (<=?) " + leaf + " (<=?) " + number + "$");
-  const std::regex above("^" + leaf + " (>=?) " + number + "$"), below("^" + leaf + " (<=?) " + number + "$");
-  std::smatch m;
+  // words split at spaces ("0 < cfl <= 0.5": 5 words, "width > 0": 3); no <regex>, whose libstdc++ code
+  // GCC 12 flags with -Wmaybe-uninitialized at -O1 (the sanitizer build has -Werror)
+  std::vector<std::string> w;
+  std::istringstream words(allowed);
+  for (std::string word; words >> word;) w.push_back(word);
+  const auto is_op = [](const std::string& op, char c) { return op == std::string(1, c) || op == std::string(1, c) + "="; };
   Bounds b;
-  if (std::regex_match(allowed, m, both)) {
-    b.lo = std::stod(m[1]), b.lo_closed = m[2] == "<=", b.hi_closed = m[3] == "<=", b.hi = std::stod(m[4]);
-  } else if (std::regex_match(allowed, m, above)) {
-    b.lo = std::stod(m[2]), b.lo_closed = m[1] == ">=";
-  } else if (std::regex_match(allowed, m, below)) {
-    b.hi = std::stod(m[2]), b.hi_closed = m[1] == "<=";
+  if (w.size() == 5 && w[2] == leaf && is_op(w[1], '<') && is_op(w[3], '<')) {
+    b.lo = std::stod(w[0]), b.lo_closed = w[1] == "<=", b.hi_closed = w[3] == "<=", b.hi = std::stod(w[4]);
+  } else if (w.size() == 3 && w[0] == leaf && is_op(w[1], '>')) {
+    b.lo = std::stod(w[2]), b.lo_closed = w[1] == ">=";
+  } else if (w.size() == 3 && w[0] == leaf && is_op(w[1], '<')) {
+    b.hi = std::stod(w[2]), b.hi_closed = w[1] == "<=";
   } else {
     EXPECT_EQ(allowed, "any finite " + leaf) << "cannot read the range '" << allowed << "'";
   }
@@ -226,8 +228,12 @@ TEST(EveryKey, KeyInTheWrongTableSuggestsOneWithItsName) {
     const std::string wrong = other + "." + name(key);
     if (std::find(keys.begin(), keys.end(), wrong) != keys.end()) continue;  // both tables have it
     const std::string message = file_error(wrong, "1");
-    const std::regex hint("s\\.toml: unknown key '" + wrong + "' \\(did you mean '([a-z_]+)\\." + name(key) + "'\\?\\)");
-    EXPECT_TRUE(std::regex_match(message, hint)) << message;
+    const std::string start = "s.toml: unknown key '" + wrong + "' (did you mean '", end = "." + name(key) + "'?)";
+    ASSERT_GT(message.size(), start.size() + end.size()) << message;
+    EXPECT_EQ(message.substr(0, start.size()), start) << message;
+    EXPECT_EQ(message.substr(message.size() - end.size()), end) << message;
+    const std::string table = message.substr(start.size(), message.size() - start.size() - end.size());
+    EXPECT_TRUE(!table.empty() && table.find_first_not_of("abcdefghijklmnopqrstuvwxyz_") == std::string::npos) << message;
   }
 }
 
