@@ -59,6 +59,9 @@ TEST(Resources, EstimateCountsTheArrays) {
 }
 
 TEST(Resources, EstimateMatchesWhatTheRunAllocates) {
+#ifdef __SANITIZE_ADDRESS__
+  GTEST_SKIP() << "AddressSanitizer replaces malloc: mallinfo2 sees none of the run's arrays";
+#endif
   // 200 000 cells, one snapshot: during the first step the run holds the state and the scheme arrays
   const Scenario s = parse_scenario("[numerics]\ncells = 200000\n[output]\nt_end = 1\ntimes = [1]");
   const double before = bytes_in_use();
