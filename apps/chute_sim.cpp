@@ -110,9 +110,18 @@ int run(RunOptions o) {
       throw chute::ScenarioError(o.scenario + ": differs from the scenario of the checkpoint " + o.restart +
                                  "; allowed: the same scenario, or none");
     source = o.restart;
+    const chute::Provenance now = chute::this_build(), then = start.result.provenance;
+    if (then.git_revision != now.git_revision || then.compiler != now.compiler || then.build_type != now.build_type)
+      std::cerr << "chute_sim: warning: " << o.restart << " was computed by build " << then.git_revision << " ("
+                << then.compiler << ", " << then.build_type << "), this is " << now.git_revision << " (" << now.compiler
+                << ", " << now.build_type << "): the continued run is bitwise the uninterrupted one only for the same "
+                << "source and flags\n";
   }
   chute::check_memory(s, source.empty() ? "<defaults>" : source, o.overrides);  // before allocating the grid
   if (o.checkpoint.empty()) o.checkpoint = default_checkpoint(o.out);
+  std::error_code same_ec;
+  if (std::filesystem::weakly_canonical(o.checkpoint, same_ec) == std::filesystem::weakly_canonical(o.out, same_ec))
+    throw CLI::ValidationError("--checkpoint", o.checkpoint + " is the output file; allowed: another file");
   chute::check_writable(o.out);  // refuse before spending the run
   if (s.output.checkpoint_interval > 0 || s.output.checkpoint_steps > 0) chute::check_writable(o.checkpoint);
   const std::string scenario_text = chute::to_toml(s);
@@ -120,17 +129,25 @@ int run(RunOptions o) {
   const auto make_simulation = [&] {
     if (o.restart.empty()) return chute::Simulation(s);
     try {
+      chute::check_checkpoint(s, start);
       return chute::Simulation(s, start.resume);
     } catch (const std::invalid_argument& e) {
       throw chute::OutputError("cannot continue from '" + o.restart + "': " + e.what());
     }
   };
   chute::Simulation sim = make_simulation();
+  bool wrote_checkpoint = false;
+  // a checkpoint that cannot be written costs the checkpoint, not the run
   const auto write_checkpoint = [&](chute::Result so_far, const chute::ResumeState& resume) {
     so_far.scenario_toml = scenario_text;
     so_far.message = "checkpoint at t = " + std::to_string(resume.time) + " s";
     BlockStopSignals hold;
-    chute::write_result(o.checkpoint, so_far, &resume);
+    try {
+      chute::write_result(o.checkpoint, so_far, &resume);
+      wrote_checkpoint = true;
+    } catch (const chute::OutputError& e) {
+      std::cerr << "chute_sim: warning: " << e.what() << " (the run goes on)\n";
+    }
   };
   Progress progress{!o.quiet && isatty(STDERR_FILENO), s.output.t_end};
   catch_stop_signals();
@@ -140,7 +157,8 @@ int run(RunOptions o) {
   const double seconds = std::chrono::duration<double>(Clock::now() - clock).count();
   progress.done();
   result.scenario_toml = scenario_text;
-  const int sig = stop_signal;
+  // interrupted: stopped by a signal, not by a fault, before the end (a signal after the last step changes nothing)
+  const int sig = !result.complete && result.message.rfind("interrupted", 0) == 0 ? int(stop_signal) : 0;
   if (sig != 0)
     result.message = std::string("interrupted by ") + (sig == SIGINT ? "SIGINT" : "SIGTERM") + " at t = " +
                      std::to_string(sim.time()) + " s";
@@ -149,7 +167,7 @@ int run(RunOptions o) {
     const chute::ResumeState resume = sim.resume_state();
     chute::write_result(o.out, result, sig != 0 ? &resume : nullptr);  // an interrupted run can be continued
   }
-  if (result.complete) {
+  if (result.complete && wrote_checkpoint) {
     std::error_code ec;
     std::filesystem::remove(o.checkpoint, ec);  // superseded by the complete output
   }

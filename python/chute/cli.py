@@ -26,7 +26,15 @@ from .scenario import Scenario, ScenarioError
 
 def _run(args) -> int:
     if args.restart is None and args.scenario is None:
-        raise SystemExit("chute run: error: give a scenario file or --restart CHECKPOINT")
+        print("chute run: error: give a scenario file or --restart CHECKPOINT", file=sys.stderr)
+        return 2
+    # as chute_sim: checkpoints (and the one Ctrl-C writes) go to OUT.checkpoint.h5 unless told otherwise
+    checkpoint = args.checkpoint or os.path.join(os.path.dirname(args.output),
+                                                 os.path.splitext(os.path.basename(args.output))[0] + ".checkpoint.h5")
+    if os.path.abspath(checkpoint) == os.path.abspath(args.output):
+        print(f"chute run: error: --checkpoint {checkpoint} is the output file; allowed: another file", file=sys.stderr)
+        return 2
+    before = os.stat(checkpoint).st_mtime_ns if os.path.exists(checkpoint) else None
     if args.restart is not None and args.set:
         raise ScenarioError(f"--set {args.set[0]}: not allowed with --restart, which continues the checkpoint's "
                             "scenario unchanged")
@@ -34,22 +42,22 @@ def _run(args) -> int:
     _core.check_writable(args.output)  # refuse before spending the run
     start = time.perf_counter()
     if args.restart is None:
-        result = run(Scenario.from_toml(args.scenario, args.set), checkpoint=args.checkpoint)
+        result = run(Scenario.from_toml(args.scenario, args.set), checkpoint=checkpoint)
     else:
         if args.scenario is not None:
             expected = load(args.restart).scenario.toml
             if Scenario.from_toml(args.scenario).toml != expected:
                 raise ScenarioError(f"{args.scenario}: differs from the scenario of the checkpoint {args.restart}; "
                                     "allowed: the same scenario, or none")
-        result = resume(args.restart, checkpoint=args.checkpoint)
+        result = resume(args.restart, checkpoint=checkpoint)
     seconds = time.perf_counter() - start
     result.save(args.output)
     if not result.complete:
         print(f"chute: {source}: {result.message} (output so far in {args.output}, complete = 0)",
               file=sys.stderr)
         return 1
-    if args.checkpoint is not None and os.path.exists(args.checkpoint):
-        os.remove(args.checkpoint)  # superseded by the complete output
+    if os.path.exists(checkpoint) and os.stat(checkpoint).st_mtime_ns != before:
+        os.remove(checkpoint)  # written by this run, superseded by the complete output
     if not args.quiet:
         print(f"{source}: {result.steps} steps x {result.x.size} cells in {seconds:.2f} s -> {args.output}",
               file=sys.stderr)
@@ -233,7 +241,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"chute: {e}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
-        print("chute: interrupted", file=sys.stderr)
+        print("chute: interrupted (chute run: the run so far is in its checkpoint file; continue with --restart)",
+              file=sys.stderr)
         return 130
 
 

@@ -134,10 +134,16 @@ py::dict execute(chute::Simulation& sim, const std::string& checkpoint, chute::R
     interrupted = PyErr_CheckSignals() != 0;  // sets KeyboardInterrupt (or the handler's error)
     return !interrupted;
   };
+  std::string checkpoint_failure;  // a checkpoint that cannot be written costs the checkpoint, not the run
   const auto write_checkpoint = [&](chute::Result r, const chute::ResumeState& resume) {
     r.scenario_toml = text;
     r.message = "checkpoint at t = " + std::to_string(resume.time) + " s";
-    chute::write_result(checkpoint, r, &resume);
+    py::gil_scoped_acquire gil;  // HDF5 is serial: no other Python thread may use it meanwhile
+    try {
+      chute::write_result(checkpoint, r, &resume);
+    } catch (const chute::OutputError& e) {
+      checkpoint_failure = e.what();
+    }
   };
   chute::Checkpoints checkpoints;
   if (!checkpoint.empty()) checkpoints = chute::Checkpoints::from(s.output, write_checkpoint);
@@ -147,6 +153,8 @@ py::dict execute(chute::Simulation& sim, const std::string& checkpoint, chute::R
     result = chute::simulate(sim, progress, checkpoints, std::move(so_far));
     if (interrupted && !checkpoint.empty()) write_checkpoint(result, sim.resume_state());
   }
+  if (!checkpoint_failure.empty())
+    PyErr_WarnEx(PyExc_RuntimeWarning, (checkpoint_failure + " (the run went on)").c_str(), 1);
   if (interrupted) throw py::error_already_set();
   result.scenario_toml = text;
   return to_dict(result);
@@ -168,6 +176,7 @@ py::dict resume(const std::string& path, const std::string& checkpoint) {
   chute::check_memory(s, path);
   const auto make_simulation = [&] {
     try {
+      chute::check_checkpoint(s, start);
       return chute::Simulation(s, start.resume);
     } catch (const std::invalid_argument& e) {
       throw chute::OutputError("cannot continue from '" + path + "': " + e.what());

@@ -142,6 +142,21 @@ TEST(Restart, RefusesAStateThatDoesNotFitTheScenario) {
   EXPECT_THROW(Simulation(s, c.resume), std::invalid_argument);
 }
 
+TEST(Restart, RefusesAResultThatDoesNotFitTheScenario) {
+  const Scenario s = paper_case();
+  const Checkpoint good = stopped_run(s, 400);
+  EXPECT_NO_THROW(check_checkpoint(s, good));
+  Checkpoint c = good;
+  c.result.x.resize(299);
+  EXPECT_THROW(check_checkpoint(s, c), std::invalid_argument);
+  c = good;
+  c.resume.next_output += 1;  // a snapshot the result does not have
+  EXPECT_THROW(check_checkpoint(s, c), std::invalid_argument);
+  c = good;
+  c.result.h.conservativeResize(c.result.h.rows() - 1, Eigen::NoChange);
+  EXPECT_THROW(check_checkpoint(s, c), std::invalid_argument);
+}
+
 TEST(Restart, CompleteOutputIsNoCheckpoint) {
   const std::string path = (std::filesystem::temp_directory_path() / "chute-complete.h5").string();
   write_result(path, simulate(dam_break_case()));

@@ -177,3 +177,19 @@ def test_provenance_in_every_file(coarse_result, tmp_path):
         assert f.attrs["scenario"] == coarse_result.scenario.toml
         assert {"chute_version", "build_type", "git_revision", "compiler", "host", "started", "finished",
                 "restarts"} <= set(f.attrs)
+
+
+@pytest.mark.parametrize("program", ["chute_sim", "chute"])
+def test_checkpoint_must_not_be_the_output_and_others_files_are_left_alone(program, tmp_path):
+    out = tmp_path / "run.h5"
+    short = ["--set", "numerics.cells=100", "--set", "output.t_end=0.5"]
+    r = subprocess.run(command(program) + ["run", "/dev/null", "-o", str(out), "--checkpoint", str(out)] + short,
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "is the output file" in r.stderr and not out.exists()
+    # a checkpoint this run did not write (another run's) survives the run's completion
+    other = tmp_path / "run.checkpoint.h5"
+    other.write_bytes(b"another run's checkpoint")
+    r = subprocess.run(command(program) + ["run", "/dev/null", "-o", str(out), "-q"] + short,
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert chute.load(out).complete and other.read_bytes() == b"another run's checkpoint"
