@@ -1,10 +1,12 @@
 """Interruption, checkpoints and restart, faults, provenance: a run stopped by a signal or Ctrl-C
 leaves a valid file marked incomplete, and continuing it gives bitwise the result never stopped."""
 
+import shutil
 import signal
 import subprocess
 import sys
 import textwrap
+import threading
 import time
 
 import h5py
@@ -193,3 +195,46 @@ def test_checkpoint_must_not_be_the_output_and_others_files_are_left_alone(progr
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert chute.load(out).complete and other.read_bytes() == b"another run's checkpoint"
+
+
+def test_a_checkpoint_that_cannot_be_written_is_a_warning_and_the_run_goes_on(tmp_path, long_scenario):
+    # the checkpoints' folder disappears after the first checkpoint: every later one fails
+    folder = tmp_path / "checkpoints"
+    folder.mkdir()
+    checkpoint, out = folder / "c.h5", tmp_path / "run.h5"
+    p = subprocess.Popen(command("chute_sim") + ["run", str(long_scenario), "-o", str(out), "-q",
+                                                 "--checkpoint", str(checkpoint)], stderr=subprocess.PIPE, text=True)
+    wait_for(checkpoint, p)
+    shutil.rmtree(folder)
+    _, err = p.communicate(timeout=120)
+    assert p.returncode == 0, err
+    assert "warning: cannot write" in err and "(the run goes on)" in err
+    assert chute.load(out).complete
+
+    folder.mkdir()
+    scenario = chute.Scenario.from_toml(long_scenario)
+    remover = threading.Thread(target=lambda: (wait_for_file(checkpoint), shutil.rmtree(folder)))
+    remover.start()
+    with pytest.warns(RuntimeWarning, match="the run went on"):
+        result = chute.run(scenario, checkpoint=checkpoint)
+    remover.join()
+    assert result.complete
+
+
+def wait_for_file(path, seconds=60):
+    deadline = time.monotonic() + seconds
+    while not path.exists() and time.monotonic() < deadline:
+        time.sleep(0.001)
+
+
+def test_a_damaged_resume_group_is_an_output_error(tmp_path):
+    checkpoint = tmp_path / "c.h5"
+    scenario = chute.Scenario.default().with_values({"numerics.cells": 100, "output.t_end": 1.0,
+                                                     "output.checkpoint_steps": 100})
+    chute.run(scenario, checkpoint=checkpoint)
+    with h5py.File(checkpoint, "a") as f:
+        del f["resume/h"]
+        f["resume"].attrs["steps"] = "many"
+    with pytest.raises(chute.OutputError, match="group 'resume'"):
+        chute.resume(checkpoint)
+    assert chute.load(checkpoint).steps > 0  # the result part is still readable

@@ -565,7 +565,13 @@ inline std::string trial_read(const std::string& path, double seconds) {
     if (const int null = ::open("/dev/null", O_WRONLY); null >= 0) ::dup2(null, STDERR_FILENO), ::close(null);
     std::string why;
     try {
-      read_file(path);
+      const Result r = read_file(path);
+      try {  // the state of a checkpoint too: only a crash or a hang counts here; read_checkpoint reports errors
+        QuietErrors quiet;
+        Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, "cannot open as HDF5");
+        if (H5Lexists(file, "resume", H5P_DEFAULT) > 0) read_resume(file, r);
+      } catch (const std::exception&) {
+      }
     } catch (const std::exception& e) {
       why = e.what();
       if (why.empty()) why = "unknown error";
