@@ -466,21 +466,7 @@ inline Result read_contents(hid_t file) {
   return r;
 }
 
-inline ResumeState read_resume_group(hid_t g);
-
-inline ResumeState read_resume(hid_t file, const Result& r) {
-  if (H5Lexists(file, "resume", H5P_DEFAULT) <= 0)
-    throw std::runtime_error(std::string("it holds no state to continue from (only checkpoints and the output of "
-                                         "interrupted runs do; this one is ") +
-                             (r.complete ? "complete)" : "from a run stopped by: " + r.message + ")"));
-  Handle g(H5Gopen2(file, "resume", H5P_DEFAULT), H5Gclose, "cannot open group 'resume'");
-  try {
-    return read_resume_group(g);
-  } catch (const std::exception& e) {
-    throw std::runtime_error(std::string("group 'resume': ") + e.what());
-  }
-}
-
+/// The resume group's scalars and padded arrays (write_resume).
 inline ResumeState read_resume_group(hid_t g) {
   ResumeState s;
   for (const auto& [name, member] : resume_reals()) s.*member = get_double(g, name);
@@ -495,6 +481,19 @@ inline ResumeState read_resume_group(hid_t g) {
   using RowMajor = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   s.tracers = Eigen::Map<const RowMajor>(q.data(), Eigen::Index(dims[0]), Eigen::Index(dims[1]));
   return s;
+}
+
+inline ResumeState read_resume(hid_t file, const Result& r) {
+  if (H5Lexists(file, "resume", H5P_DEFAULT) <= 0)
+    throw std::runtime_error(std::string("it holds no state to continue from (only checkpoints and the output of "
+                                         "interrupted runs do; this one is ") +
+                             (r.complete ? "complete)" : "from a run stopped by: " + r.message + ")"));
+  Handle g(H5Gopen2(file, "resume", H5P_DEFAULT), H5Gclose, "cannot open group 'resume'");
+  try {
+    return read_resume_group(g);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string("group 'resume': ") + e.what());
+  }
 }
 
 }  // namespace h5detail
