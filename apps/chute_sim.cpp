@@ -124,7 +124,6 @@ int run(RunOptions o) {
     throw CLI::ValidationError("--checkpoint", o.checkpoint + " is the output file; allowed: another file");
   chute::check_writable(o.out);  // refuse before spending the run
   if (s.output.checkpoint_interval > 0 || s.output.checkpoint_steps > 0) chute::check_writable(o.checkpoint);
-  const std::string scenario_text = chute::to_toml(s);
 
   const auto make_simulation = [&] {
     if (o.restart.empty()) return chute::Simulation(s);
@@ -139,8 +138,6 @@ int run(RunOptions o) {
   bool wrote_checkpoint = false;
   // a checkpoint that cannot be written costs the checkpoint, not the run
   const auto write_checkpoint = [&](chute::Result so_far, const chute::ResumeState& resume) {
-    so_far.scenario_toml = scenario_text;
-    so_far.message = "checkpoint at t = " + std::to_string(resume.time) + " s";
     BlockStopSignals hold;
     try {
       chute::write_result(o.checkpoint, so_far, &resume);
@@ -152,11 +149,11 @@ int run(RunOptions o) {
   Progress progress{!o.quiet && isatty(STDERR_FILENO), s.output.t_end};
   catch_stop_signals();
   const auto clock = Clock::now();
+  start.result.scenario_toml = chute::to_toml(s);  // carried into every checkpoint and the result
   chute::Result result = chute::simulate(sim, progress, chute::Checkpoints::from(s.output, write_checkpoint),
                                          std::move(start.result));
   const double seconds = std::chrono::duration<double>(Clock::now() - clock).count();
   progress.done();
-  result.scenario_toml = scenario_text;
   // interrupted: stopped by a signal, not by a fault, before the end (a signal after the last step changes nothing)
   const int sig = !result.complete && result.message.rfind("interrupted", 0) == 0 ? int(stop_signal) : 0;
   if (sig != 0)

@@ -122,7 +122,6 @@ chute::Result from_dict(const py::dict& d) {
 /// Ctrl-C stops the run (before KeyboardInterrupt is raised).
 py::dict execute(chute::Simulation& sim, const std::string& checkpoint, chute::Result so_far = {}) {
   const chute::Scenario& s = sim.scenario();
-  const std::string text = chute::to_toml(s);
   if (!checkpoint.empty()) chute::check_writable(checkpoint);
   using Clock = std::chrono::steady_clock;
   Clock::time_point last = Clock::now();
@@ -135,9 +134,7 @@ py::dict execute(chute::Simulation& sim, const std::string& checkpoint, chute::R
     return !interrupted;
   };
   std::string checkpoint_failure;  // a checkpoint that cannot be written costs the checkpoint, not the run
-  const auto write_checkpoint = [&](chute::Result r, const chute::ResumeState& resume) {
-    r.scenario_toml = text;
-    r.message = "checkpoint at t = " + std::to_string(resume.time) + " s";
+  const auto write_checkpoint = [&](const chute::Result& r, const chute::ResumeState& resume) {
     py::gil_scoped_acquire gil;  // HDF5 is serial: no other Python thread may use it meanwhile
     try {
       chute::write_result(checkpoint, r, &resume);
@@ -148,6 +145,7 @@ py::dict execute(chute::Simulation& sim, const std::string& checkpoint, chute::R
   chute::Checkpoints checkpoints;
   if (!checkpoint.empty()) checkpoints = chute::Checkpoints::from(s.output, write_checkpoint);
   chute::Result result;
+  so_far.scenario_toml = chute::to_toml(s);  // carried into every checkpoint and the result
   {
     py::gil_scoped_release nogil;
     result = chute::simulate(sim, progress, checkpoints, std::move(so_far));
@@ -156,7 +154,6 @@ py::dict execute(chute::Simulation& sim, const std::string& checkpoint, chute::R
   if (!checkpoint_failure.empty())
     PyErr_WarnEx(PyExc_RuntimeWarning, (checkpoint_failure + " (the run went on)").c_str(), 1);
   if (interrupted) throw py::error_already_set();
-  result.scenario_toml = text;
   return to_dict(result);
 }
 

@@ -362,7 +362,7 @@ struct Recorder {
 };
 
 /// Periodic checkpoints (output.checkpoint_interval, output.checkpoint_steps): `write` receives the
-/// result so far and the state to continue from. No `write`: no checkpoints.
+/// result so far (message "checkpoint at t = ...") and the state to continue from. No `write`: none.
 struct Checkpoints {
   std::function<void(Result, const ResumeState&)> write;
   double interval = 0.0;   // s of wall-clock time; 0 = never
@@ -374,7 +374,7 @@ struct Checkpoints {
 };
 
 /// Runs a scenario to t_end (or on from a checkpoint, with `so_far` its result) and returns everything
-/// recorded; a numerical fault gives an incomplete result carrying the message. `progress` is called
+/// recorded (`so_far.scenario_toml` is carried into checkpoints and the result); a numerical fault gives an incomplete result carrying the message. `progress` is called
 /// after every step; returning false stops the run (the result says "interrupted").
 template <class Progress>
 Result simulate(Simulation& sim, Progress&& progress, const Checkpoints& checkpoints = {}, Result so_far = {}) {
@@ -390,7 +390,9 @@ Result simulate(Simulation& sim, Progress&& progress, const Checkpoints& checkpo
       const Checkpoints& c = *checkpoints;
       if (c.write && ((c.steps > 0 && steps - last_steps >= c.steps) ||
                       (c.interval > 0.0 && Clock::now() - last >= std::chrono::duration<double>(c.interval)))) {
-        c.write(so_far(*sim), sim->resume_state());
+        Result r = so_far(*sim);
+        r.message = "checkpoint at t = " + std::to_string(t) + " s";
+        c.write(std::move(r), sim->resume_state());
         last = Clock::now(), last_steps = steps;
       }
       return (*progress)(t, steps);
