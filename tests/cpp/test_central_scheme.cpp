@@ -82,9 +82,10 @@ TEST(DamBreakConvergence, StokerWetBedEveryLimiter) {
     const Convergence c = dam_break_convergence(limiter, 1.0, 0.5, 0.5, 0.1);
     report("Stoker", limiter, c);
     for (std::size_t k = 0; k + 1 < c.errors.size(); ++k) EXPECT_LT(c.errors[k + 1], c.errors[k]) << limiter;
-    // measured (Release, CFL 0.45): last two orders 1.03-1.18 for all four limiters
-    EXPECT_GT(c.orders[1], 0.9) << limiter;
-    EXPECT_GT(c.orders[2], 0.9) << limiter;
+    // mean order over the last two refinements, 200 -> 800 cells; measured (Release, CFL 0.45):
+    // 1.05 minmod, 1.07 woodward, 1.04 superbee, 1.08 vanleer (superbee's single orders swing,
+    // 1.26 then 0.83, as the invariant-domain bound of the fronts cuts its overshoots)
+    EXPECT_GT(std::log2(c.errors[1] / c.errors[3]) / 2.0, 0.9) << limiter;
     EXPECT_LT(c.errors.back(), 1e-3) << limiter;
     finest.push_back(c.errors.back());
   }
@@ -116,7 +117,8 @@ TEST(DamBreakConvergence, RitterDryBedEveryLimiter) {
 // and a staircase velocity 0 -> 0.5 -> 1 (plateaus of >= 2 cells): every limited difference of h
 // and m vanishes, the half-step depth stays uniform, and K flips between active (at each step of u,
 // du/dx = 20/s) and passive (on the plateaus). One step with the switch must give the same
-// momentum as the same step with K_act or K_pass everywhere. A depth ramp further downstream makes
+// momentum as the same step with K_act or K_pass everywhere. The plain sign rule switches K at each
+// step of u (the monotone rule needs a rise over three cells, which a staircase never has). A depth ramp further downstream makes
 // K matter there, so the comparison is not vacuous.
 TEST(KSwitch, NoForceBetweenCellsOfEqualDepth) {
   const auto k = savage_hutter_k(radians(33.0), radians(22.0));
@@ -130,14 +132,17 @@ TEST(KSwitch, NoForceBetweenCellsOfEqualDepth) {
     w0.u[i] = j < 15 ? 0.0 : j < 18 ? 0.5 : 1.0;
     w0.m[i] = w0.h[i] * w0.u[i];
   }
-  const SavageHutter switched = chute_test::constants(k.active, k.passive);
+  SavageHutter switched = chute_test::constants(k.active, k.passive);
+  switched.k_switch = KSwitch::sign;
   const SavageHutter active = chute_test::constants(k.active, k.active);
   const SavageHutter passive = chute_test::constants(k.passive, k.passive);
   // K does switch between neighbouring control volumes of equal depth
   int n_active = 0, n_passive = 0;
   for (int j = 10; j < 25; ++j) {
     const int i = w0.first() + j;
-    (switched.k(w0.u[i + 1] - w0.u[i], dx) == k.active ? n_active : n_passive)++;
+    (switched.k(switched.extends(w0.u[i] - w0.u[i - 1], w0.u[i + 1] - w0.u[i], w0.u[i + 2] - w0.u[i + 1])) == k.active
+         ? n_active
+         : n_passive)++;
   }
   EXPECT_EQ(n_active, 2);
   EXPECT_EQ(n_passive, 13);

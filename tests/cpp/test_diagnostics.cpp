@@ -284,7 +284,7 @@ TEST(DiagnosticsRun, PaperCaseImpactShockSupportWallForceAndStop) {
   EXPECT_LT(e.stop_time, s.output.t_end);
   for (std::size_t k = 0; k < sr.size(); ++k)
     if (sr.time[k] >= e.stop_time) {
-      EXPECT_LT(sr.u_mean[k], s.output.stop_speed) << "t = " << sr.time[k];
+      EXPECT_LE(sr.u_max_wet[k], s.output.rest_froude * std::sqrt(s.physics.gravity * s.inflow.depth)) << "t = " << sr.time[k];
     }
   EXPECT_GT(sr.deposited.back(), 0.85 * sr.released.back());
   EXPECT_GT(sr.support.back(), 0.8);  // the deposit's toe (docs/physics.md: 0.89 m at t = 10 s)

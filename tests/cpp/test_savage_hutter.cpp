@@ -69,30 +69,45 @@ TEST(SavageHutterFrom, PaperDefaults) {
   EXPECT_LT(rel(p.g_normal, 9.81 * std::cos(zeta)), 1e-15);
   EXPECT_LT(rel(p.g_along, 9.81 * std::sin(zeta)), 1e-15);
   EXPECT_LT(rel(p.friction, 9.81 * std::cos(zeta) * std::tan(radians(22.0))), 1e-15);
-  EXPECT_EQ(p.h_dry, s.numerics.dry_depth);
-  EXPECT_EQ(p.active_strain, s.physics.active_strain_rate);
+  EXPECT_EQ(p.h_dry, s.numerics.dry_ratio * s.inflow.depth);  // the depth scale is the gate opening
+  EXPECT_EQ(p.k_switch, KSwitch::monotone);
 }
 
-TEST(SavageHutterPhysics, ActiveOnlyWhereTheFlowExtendsFasterThanTheThreshold) {
+TEST(SavageHutterPhysics, MonotoneRuleIsActiveForResolvedExtensionAtAnyRate) {
   SavageHutter p;
-  p.k_active = 0.6, p.k_passive = 3.0, p.active_strain = 1.0;  // 1/s
-  const double dx = 0.01;
-  EXPECT_EQ(p.k(0.02, dx), 0.6);    // du/dx = 2 /s: extending
-  EXPECT_EQ(p.k(0.005, dx), 3.0);   // 0.5 /s: below the threshold
-  EXPECT_EQ(p.k(0.0, dx), 3.0);     // uniform or at rest
-  EXPECT_EQ(p.k(-2.0, dx), 3.0);    // compressing
-  p.active_strain = 0.0;            // any extension
-  EXPECT_EQ(p.k(1e-300, dx), 0.6);
-  EXPECT_EQ(p.k(0.0, dx), 3.0);
+  p.k_active = 0.6, p.k_passive = 3.0;
+  EXPECT_EQ(p.k(p.extends(1e-300, 1e-300, 1e-300)), 0.6);  // the slowest extension is still extension
+  EXPECT_EQ(p.k(p.extends(2.0, 2.0, 2.0)), 0.6);
+  EXPECT_EQ(p.k(p.extends(-1e-3, 1e-3, -1e-3)), 3.0);  // a rise between two falls: grid-scale noise
+  EXPECT_EQ(p.k(p.extends(1e-3, 1e-3, 0.0)), 3.0);     // the edge of a fan is not yet extending
+  EXPECT_EQ(p.k(p.extends(1.0, 0.0, 1.0)), 3.0);       // uniform across the control volume
+  EXPECT_EQ(p.k(p.extends(1.0, -1.0, 1.0)), 3.0);      // compressing
+  EXPECT_TRUE(p.extends_at_centre(1e-300, 1e-300));
+  EXPECT_FALSE(p.extends_at_centre(1.0, -1e-3));
+  p.k_switch = KSwitch::sign;  // the plain rule: any rise across the control volume
+  EXPECT_EQ(p.k(p.extends(-1e-3, 1e-3, -1e-3)), 0.6);
+  EXPECT_EQ(p.k(p.extends(1.0, 0.0, 1.0)), 3.0);
+  EXPECT_TRUE(p.extends_at_centre(1.0, -1e-3));
   Scenario s;
-  s.physics.active_strain_rate = 0.25;
-  EXPECT_EQ(SavageHutter::from(s).active_strain, 0.25);
+  s.physics.k_switch = KSwitch::sign;
+  EXPECT_EQ(SavageHutter::from(s).k_switch, KSwitch::sign);
+}
+
+TEST(SavageHutterPhysics, ADryFrontExtendsWhereTheMaterialSpreadsOntoTheBed) {
+  SavageHutter p;
+  p.h_dry = 1e-6;
+  EXPECT_GT(p.rise(0.1, 2.0, 0.0, 0.0), 0.0);   // wet cell moving into the dry one downstream
+  EXPECT_LT(p.rise(0.1, -2.0, 0.0, 0.0), 0.0);  // moving away from it
+  EXPECT_GT(p.rise(0.0, 0.0, 0.1, -2.0), 0.0);  // spreading upstream onto the dry cell
+  EXPECT_LT(p.rise(0.0, 0.0, 0.1, 0.5), 0.0);
+  EXPECT_EQ(p.rise(0.0, 0.0, 0.0, 0.0), 0.0);   // two dry cells
+  EXPECT_EQ(p.rise(0.1, 0.5, 0.2, 0.25), -0.25); // wet cells: the velocity difference
 }
 
 TEST(SavageHutterFrom, EachOption) {
   Scenario s;
   s.channel.slope = 30.0;
-  s.numerics.dry_depth = 3e-5;
+  s.numerics.dry_ratio = 5e-4;  // 3e-5 m of the 6 cm opening
   const double zeta = radians(30.0);
 
   s.physics.earth_pressure = EarthPressure::hydrostatic;

@@ -49,11 +49,15 @@ void expect_same(const Scenario& a, const Scenario& b) {
   EXPECT_EQ(a.numerics.cells, b.numerics.cells);
   EXPECT_EQ(a.numerics.limiter, b.numerics.limiter);
   EXPECT_EQ(a.numerics.cfl, b.numerics.cfl);
-  EXPECT_EQ(a.numerics.dry_depth, b.numerics.dry_depth);
+  EXPECT_EQ(a.numerics.dry_ratio, b.numerics.dry_ratio);
+  EXPECT_EQ(a.physics.k_switch, b.physics.k_switch);
+  EXPECT_EQ(a.inflow.model, b.inflow.model);
+  EXPECT_EQ(a.inflow.silo_height, b.inflow.silo_height);
   EXPECT_EQ(a.output.t_end, b.output.t_end);
   EXPECT_EQ(a.output.times, b.output.times);
   EXPECT_EQ(a.output.series_interval, b.output.series_interval);
-  EXPECT_EQ(a.output.stop_speed, b.output.stop_speed);
+  EXPECT_EQ(a.output.front_ratio, b.output.front_ratio);
+  EXPECT_EQ(a.output.rest_froude, b.output.rest_froude);
 }
 
 /// The defaults as a run sees them: the struct defaults with the paper's panel times.
@@ -104,9 +108,10 @@ TEST(ScenarioToml, RoundTripChanged) {
   s.initial.to = 0.75;
   s.initial.depth = 0.05;
   s.initial.velocity = -0.5;
-  s.inflow = {0.07, 0.0, 0.0, {{0.0, 0.06, 0.37}, {3.0, 0.0, 0.0}}, {}};
+  s.inflow = {InflowModel::reservoir, 0.07, 0.0, 0.0, {{0.0, 0.06, 0.37}, {3.0, 0.0, 0.0}}, {}, 0.2};
+  s.physics.k_switch = KSwitch::sign;
   s.boundary = {BoundaryKind::wall, BoundaryKind::outflow};
-  s.numerics = {123, "superbee", 0.5, 1e-9};
+  s.numerics = {123, "superbee", 0.5, 1e-7};
   s.output = {2.5, {0.0, 1.0 / 7.0, 2.5}, 0.0};
   validate(s);
   expect_same(parse_scenario(to_toml(s)), s);
@@ -126,10 +131,10 @@ TEST(ScenarioToml, ToTomlWritesEveryKeyInSections) {
 
 TEST(ScenarioToml, Keys) {
   const auto keys = scenario_keys();
-  EXPECT_EQ(keys.size(), 39u);
+  EXPECT_EQ(keys.size(), 41u);
   EXPECT_EQ(keys.front(), "channel.length");
   EXPECT_EQ(keys.back(), "output.checkpoint_steps");
-  for (const char* key : {"physics.earth_pressure", "inflow.hydrograph", "numerics.limiter", "output.times"})
+  for (const char* key : {"physics.earth_pressure", "physics.k_switch", "inflow.model", "inflow.silo_height", "inflow.hydrograph", "numerics.limiter", "output.times"})
     EXPECT_NE(std::find(keys.begin(), keys.end(), key), keys.end()) << key;
 }
 
@@ -237,7 +242,18 @@ TEST(ScenarioToml, RangeErrors) {
        "s.toml: inflow.volume = 0 is out of range with boundary.upstream = \"inflow\": allowed volume > 0 (litres)"},
       {"[numerics]\ncells = 5", "s.toml: numerics.cells = 5 is out of range: allowed 10 <= cells <= 200000000"},
       {"[numerics]\ncfl = 0.7", "s.toml: numerics.cfl = 0.7 is out of range: allowed 0 < cfl <= 0.5"},
-      {"[numerics]\ndry_depth = 1", "s.toml: numerics.dry_depth = 1 is out of range: allowed 0 < dry_depth < 1"},
+      {"[numerics]\ndry_ratio = 1", "s.toml: numerics.dry_ratio = 1 is out of range: allowed 0 < dry_ratio < 0.01"},
+      {"[numerics]\ndry_depth = 1e-6",
+       "s.toml: unknown key 'numerics.dry_depth' (removed: thresholds scale with the scenario now; use numerics.dry_ratio, "
+       "a fraction of the depth scale)"},
+      {"[physics]\nactive_strain_rate = 0.5",
+       "s.toml: unknown key 'physics.active_strain_rate' (removed: K switching has no dimensional threshold now; use "
+       "physics.k_switch = \"monotone\" or \"sign\")"},
+      {"[inflow]\nmodel = \"silo\"",
+       "s.toml: inflow.model = \"silo\" is not an inflow model: allowed flux, state, reservoir"},
+      {"[inflow]\nmodel = \"reservoir\"\nsilo_height = 0.05",
+       "s.toml: inflow.silo_height = 0.05 does not exceed the gate opening 0.06 m: allowed silo_height > the opening "
+       "(inflow.depth and hydrograph depths), or 0 for the head of the free discharge"},
       {"[output]\nt_end = 0", "s.toml: output.t_end = 0 is out of range: allowed t_end > 0"},
       {"[output]\nseries_interval = -0.1",
        "s.toml: output.series_interval = -0.1 is out of range: allowed series_interval >= 0"},

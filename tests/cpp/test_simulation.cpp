@@ -46,6 +46,7 @@ double arrival(const Series& r, double length) {
 
 TEST(PaperCase, MassBalanceGateSnapshotsAndFront) {
   Scenario s = paper_case();
+  s.inflow.model = InflowModel::flux;  // the exact-volume gate: released = h_s u_s t
   std::vector<double> requested = {0.0, 0.5};
   for (double t : paper_panel_times(s.output.t_end)) requested.push_back(t);
   s.output.times = requested;
@@ -126,6 +127,7 @@ TEST(PaperCase, FrontWithoutPressureArrivesBallistically) {
 TEST(Hydrograph, DeliversTheIntegralOfTheInterpolatedDischarge) {
   Scenario s = paper_case();
   s.numerics.cells = 100;
+  s.inflow.model = InflowModel::flux;  // the flux gate delivers the hydrograph's q(t) exactly
   s.inflow.hydrograph = {{0.0, 0.06, 0.37}, {3.0, 0.02, 0.6}};
   s.inflow.volume = 8.0;  // litres
   s.output.t_end = 6.0;

@@ -62,6 +62,7 @@ TEST(ReflectedBoreKJump, ActiveStreamPassiveJumpFollowsTheOneKRelation) {
   for (int n : {750, 1500, 3000}) {
     Scenario s = channel(1.5, 35.0, n, BoundaryKind::inflow, BoundaryKind::wall);
     s.inflow.depth = 0.06, s.inflow.velocity = 1.0, s.inflow.volume = 1e9;  // never closes
+    s.inflow.model = InflowModel::flux;  // a steady stream: the jump's speed is measured over 0.02 s
     const double t = 1.5;
     s.output.t_end = t + 0.01, s.output.times = {t - 0.01, t, t + 0.01};
     const Result r = simulate(s);
@@ -96,8 +97,9 @@ TEST(ReflectedBoreKJump, ActiveStreamPassiveJumpFollowsTheOneKRelation) {
     // K as the scheme decides it: active on the stream's 0.3 m ahead of the jump, passive in the jump
     // and in the 0.1 m of heap behind it
     int active_stream = 0, stream = 0, passive_heap = 0, heap = 0;
-    for (int j = now.up - int(0.3 / dx); j < now.up; ++j, ++stream) active_stream += p.k(u[j + 1] - u[j], dx) == p.k_active;
-    for (int j = now.up; j < now.down + int(0.1 / dx); ++j, ++heap) passive_heap += p.k(u[j + 1] - u[j], dx) == p.k_passive;
+    const auto extends = [&](int j) { return p.extends(u[j] - u[j - 1], u[j + 1] - u[j], u[j + 2] - u[j + 1]); };
+    for (int j = now.up - int(0.3 / dx); j < now.up; ++j, ++stream) active_stream += p.k(extends(j)) == p.k_active;
+    for (int j = now.up; j < now.down + int(0.1 / dx); ++j, ++heap) passive_heap += p.k(extends(j)) == p.k_passive;
     EXPECT_GE(active_stream, 0.9 * stream) << n;
     EXPECT_GE(passive_heap, 0.95 * heap) << n;
     EXPECT_LT(speed, 0.0);

@@ -60,7 +60,7 @@ std::string difference(const chute::Scenario& a, const chute::Scenario& b) {
   CHUTE_SAME(physics.friction)
   CHUTE_SAME(physics.net_driving)
   CHUTE_SAME_REAL(physics.gravity)
-  CHUTE_SAME_REAL(physics.active_strain_rate)
+  CHUTE_SAME(physics.k_switch)
   CHUTE_SAME(initial.kind)
   CHUTE_SAME_REAL(initial.position)
   CHUTE_SAME_REAL(initial.depth_left)
@@ -69,6 +69,8 @@ std::string difference(const chute::Scenario& a, const chute::Scenario& b) {
   CHUTE_SAME_REAL(initial.to)
   CHUTE_SAME_REAL(initial.depth)
   CHUTE_SAME_REAL(initial.velocity)
+  CHUTE_SAME(inflow.model)
+  CHUTE_SAME_REAL(inflow.silo_height)
   CHUTE_SAME_REAL(inflow.depth)
   CHUTE_SAME_REAL(inflow.velocity)
   CHUTE_SAME_REAL(inflow.volume)
@@ -88,12 +90,12 @@ std::string difference(const chute::Scenario& a, const chute::Scenario& b) {
   CHUTE_SAME(numerics.cells)
   CHUTE_SAME(numerics.limiter)
   CHUTE_SAME_REAL(numerics.cfl)
-  CHUTE_SAME_REAL(numerics.dry_depth)
+  CHUTE_SAME_REAL(numerics.dry_ratio)
   CHUTE_SAME_REAL(output.t_end)
   if (!same(a.output.times, b.output.times)) return "output.times";
   CHUTE_SAME_REAL(output.series_interval)
-  CHUTE_SAME_REAL(output.front_depth)
-  CHUTE_SAME_REAL(output.stop_speed)
+  CHUTE_SAME_REAL(output.front_ratio)
+  CHUTE_SAME_REAL(output.rest_froude)
 #undef CHUTE_SAME
 #undef CHUTE_SAME_REAL
   return "";

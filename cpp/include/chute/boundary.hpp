@@ -1,10 +1,13 @@
-/// Boundary conditions at the two ends of the chute: the silo gate (prescribed inflow that closes
-/// once the released volume has entered, paper sec. III), a reflecting wall, and free outflow.
-/// Ends are imposed through three ghost cells; the scheme then replaces the mass flux through
-/// a gate or a wall by its exact value so that released and retained volumes are exact.
+/// Boundary conditions at the two ends of the chute: the silo gate (paper sec. III; three models of
+/// what it prescribes, InflowModel in scenario.hpp), a reflecting wall, and free outflow. Ends are
+/// imposed through three ghost cells; the scheme then replaces the mass flux through a wall or a
+/// flux gate by its exact value, and caps a state gate's at what the silo still holds, so that
+/// released and retained volumes are exact.
 #pragma once
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <vector>
 
 #include "chute/scenario.hpp"
@@ -13,20 +16,25 @@
 namespace chute {
 
 /// What one end of the channel does during one time step.
+/// gate: the silo delivers the flux depth x velocity (flux and reservoir models); gate_state: the ghost
+/// cells hold the gate's state and the scheme's own flux enters, at most `remaining` (state model).
 struct End {
-  enum class Type { wall, outflow, gate } type = Type::wall;
-  double depth = 0.0;     // m, gate opening h_s (gate only)
-  double velocity = 0.0;  // m/s, u_s (gate only)
-  double share = 1.0;     // fraction of the step during which the gate is open (the last step closes it)
+  enum class Type { wall, outflow, gate, gate_state } type = Type::wall;
+  double depth = 0.0;     // m, gate opening h_s (gates only)
+  double velocity = 0.0;  // m/s, the velocity through the opening (gates only)
+  double share = 1.0;     // gate: fraction of the step during which it is open (the last step closes it)
+  double remaining = std::numeric_limits<double>::infinity();  // m^2 per width the silo still holds
 };
 
-/// The silo: delivers q = h_s u_s per unit width (or a hydrograph's q(t)) until `capacity` has entered.
+/// The silo: releases inflow.volume (per unit width, `capacity`) through the opening h_s at u_s (or a
+/// hydrograph's h_s(t), u_s(t)), as the inflow model says.
 class SiloGate {
  public:
   SiloGate() = default;
-  SiloGate(const Inflow& inflow, double width)
-      : constant_{0.0, inflow.depth, inflow.velocity}, table_(inflow.hydrograph),
-        capacity_(inflow.volume * 1e-3 / width) {}
+  /// g_normal: g cos(zeta), m/s^2 (the reservoir's head).
+  SiloGate(const Inflow& inflow, double width, double g_normal)
+      : model_(inflow.model), constant_{0.0, inflow.depth, inflow.velocity}, table_(inflow.hydrograph),
+        capacity_(inflow.volume * 1e-3 / width), silo_height_(inflow.silo_height), g_normal_(g_normal) {}
 
   /// Gate state at time t: the constant opening, or the hydrograph interpolated linearly in time
   /// (held at its first and last rows outside the table).
@@ -41,24 +49,45 @@ class SiloGate {
     return {t, lo->depth + a * (hi->depth - lo->depth), lo->velocity + a * (hi->velocity - lo->velocity)};
   }
 
-  /// The end condition for the step [t, t + dt], evaluated at its midpoint; closes the gate as
-  /// soon as the remaining volume is delivered, so the released volume equals the capacity.
-  End end_for_step(double t, double dt) const {
+  /// The end condition for the step [t, t + dt], evaluated at its midpoint; `gate_depth` (m) is the
+  /// depth of the first cell, against the gate. The gate closes as soon as the silo is empty, so the
+  /// released volume never exceeds the capacity.
+  End end_for_step(double t, double dt, double gate_depth) const {
     if (released_ >= capacity_) return {End::Type::wall};
     const HydrographPoint g = at(t + 0.5 * dt);
-    const double q = g.depth * g.velocity;
-    if (q <= 0.0) return {End::Type::wall};
-    return {End::Type::gate, g.depth, g.velocity, std::min(1.0, (capacity_ - released_) / (q * dt))};
+    const double remaining = capacity_ - released_;
+    if (model_ == InflowModel::state)
+      return g.depth > 0.0 ? End{End::Type::gate_state, g.depth, g.velocity, 1.0, remaining} : End{End::Type::wall};
+    const double u = model_ == InflowModel::reservoir ? discharge_velocity(g, gate_depth) : g.velocity;
+    const double q = g.depth * u;
+    if (!(q > 0.0)) return {End::Type::wall};
+    return {End::Type::gate, g.depth, u, std::min(1.0, remaining / (q * dt)), remaining};
   }
 
+  /// Reservoir model: the velocity through the opening, u_s while the depth against the gate is at
+  /// most h_s (free discharge), throttled as the deposit buries the opening like a drowned orifice,
+  /// u = u_s sqrt((H - h_b) / (H - h_s)) with h_b = max(h_s, gate_depth), and 0 once h_b >= H, the
+  /// silo's material height (inflow.silo_height; by default the head h_s + u_s^2 / (2 g cos(zeta))
+  /// whose free discharge is u_s). Henderson, Open Channel Flow (1966), sec. 6.2, sluice gates.
+  double discharge_velocity(const HydrographPoint& g, double gate_depth) const {
+    const double head = silo_height_ > 0.0 ? silo_height_ : g.depth + g.velocity * g.velocity / (2.0 * g_normal_);
+    if (!(head > g.depth)) return 0.0;
+    const double buried = std::max(g.depth, gate_depth);
+    return g.velocity * std::sqrt(std::max(head - buried, 0.0) / (head - g.depth));
+  }
+
+  /// area: m^2 per unit width that entered during a step (negative if it went back into the silo).
   void add_released(double area) { released_ = std::min(capacity_, released_ + area); }
   double released() const { return released_; }   // m^2 (volume per unit width)
   bool open() const { return released_ < capacity_; }
 
  private:
+  InflowModel model_ = InflowModel::flux;
   HydrographPoint constant_{};
   std::vector<HydrographPoint> table_;
   double capacity_ = 0.0;
+  double silo_height_ = 0.0;  // m, 0: the head of the free discharge
+  double g_normal_ = 9.81;    // m/s^2
   double released_ = 0.0;
 };
 
@@ -78,6 +107,7 @@ inline void fill_ghosts(State& w, const End& end, bool upstream) {
         w.h[ghost] = w.h[edge], w.m[ghost] = w.m[edge], w.u[ghost] = w.u[edge];
         break;
       case End::Type::gate:
+      case End::Type::gate_state:
         w.h[ghost] = end.depth, w.m[ghost] = end.depth * end.velocity, w.u[ghost] = end.velocity;
         break;
     }

@@ -76,7 +76,7 @@ class CentralScheme {
     const double* m = w.m.data();
     double* held = held_.data();
     const auto end_interface = [&](const End& e, int k, double into) {
-      if (e.type == End::Type::gate) held[k] = 0.0;
+      if (e.type == End::Type::gate || e.type == End::Type::gate_state) held[k] = 0.0;
       if (e.type == End::Type::wall) held[k] = m[k] == 0.0 && m[k + 1] == 0.0 && into * sh_.g_along >= -sh_.friction;
     };
     end_interface(upstream, State::ghosts - 1, -1.0);
@@ -111,8 +111,8 @@ class CentralScheme {
     double* __restrict up = up_.data();
     double* __restrict flux = flux_.data();
     const double beta_act = beta_active_, beta_pass = beta_passive_;
-    const double extends = 2.0 * sh_.active_strain * w.dx;  // du over the two cells i-1, i+1
     const double gravity = 0.5 * dt * sh_.g_along, friction = 0.5 * dt * sh_.friction, h_dry = sh_.h_dry;
+
     double* __restrict held = held_.data();
     const double act = sh_.k_active * sh_.g_normal / w.dx, pass = sh_.k_passive * sh_.g_normal / w.dx;
     const double along = sh_.g_along, bound = sh_.friction;
@@ -127,9 +127,14 @@ class CentralScheme {
       const bool rest = (m[i] == 0.0) & (m[i + 1] == 0.0), dry = (h[i] <= h_dry) & (h[i + 1] <= h_dry);
       held[i] = rest & (dry | ((lo <= bound) & (hi >= -bound))) ? 1.0 : 0.0;
 
-      dh[i] = Limiter::slope(h[i] - h[i - 1], h[i + 1] - h[i]);
-      dm[i] = Limiter::slope(m[i] - m[i - 1], m[i + 1] - m[i]);
-      const double beta = u[i + 1] - u[i - 1] > extends ? beta_act : beta_pass;  // SavageHutter::k, central du
+      // limited differences; first order next to a dry cell, so that no limiter steepens a front
+      // onto the dry bed beyond the model's characteristic speed (docs/physics.md, "Fronts")
+      const double wet = (h[i - 1] > h_dry) & (h[i + 1] > h_dry) ? 1.0 : 0.0;
+      dh[i] = wet * Limiter::slope(h[i] - h[i - 1], h[i + 1] - h[i]);
+      dm[i] = wet * Limiter::slope(m[i] - m[i - 1], m[i + 1] - m[i]);
+      const double beta =
+          sh_.extends_at_centre(sh_.rise(h[i - 1], u[i - 1], h[i], u[i]), sh_.rise(h[i], u[i], h[i + 1], u[i + 1])) ? beta_act
+                                                                                                                  : beta_pass;
       const double h_half = std::max(h[i] - 0.5 * lambda * dm[i], 0.0);
       const double m_trial =
           m[i] - 0.5 * lambda * ((beta * h[i] - u[i] * u[i]) * dh[i] + 2.0 * u[i] * dm[i]) + gravity * h[i];
@@ -146,18 +151,24 @@ class CentralScheme {
   /// volume (the Savage-Hutter form: a switch of K between cells of equal depth exerts no force),
   /// plus gravity on the trapezoidal mean depth hbar. Raw pointers, so that the loop vectorises.
   struct Staggered {
-    const double *m, *u, *dm, *hp, *up, *flux;
-    double beta_active, beta_passive, extends, lambda, gravity;  // gravity: dt g sin(zeta)
+    const SavageHutter* sh;
+    const double *h, *m, *u, *dm, *hp, *up, *flux;
+    double beta_active, beta_passive, lambda, gravity;  // gravity: dt g sin(zeta)
+    /// SavageHutter::extends for this control volume [x_k, x_k+1].
+    bool extends(int k) const {
+      return sh->extends(sh->rise(h[k - 1], u[k - 1], h[k], u[k]), sh->rise(h[k], u[k], h[k + 1], u[k + 1]),
+                         sh->rise(h[k + 1], u[k + 1], h[k + 2], u[k + 2]));
+    }
     double trial_momentum(int k) const {
       const double hbar = 0.5 * (hp[k] + hp[k + 1]);
-      const double beta = u[k + 1] - u[k] > extends ? beta_active : beta_passive;  // SavageHutter::k
+      const double beta = extends(k) ? beta_active : beta_passive;
       return 0.5 * (m[k] + m[k + 1]) + 0.125 * (dm[k] - dm[k + 1]) - (flux[k + 1] * up[k + 1] - flux[k] * up[k]) -
              lambda * beta * hbar * (hp[k + 1] - hp[k]) + gravity * hbar;
     }
   };
   Staggered staggered(const State& w, double dt, double lambda) const {
-    return {w.m.data(), w.u.data(), dm_.data(), hp_.data(), up_.data(), flux_.data(), beta_active_, beta_passive_,
-            sh_.active_strain * w.dx, lambda, dt * sh_.g_along};
+    return {&sh_, w.h.data(), w.m.data(), w.u.data(), dm_.data(), hp_.data(), up_.data(), flux_.data(), beta_active_, beta_passive_,
+            lambda, dt * sh_.g_along};
   }
 
   /// Staggered depth and momentum at t + dt; if a depth would go negative, the centre fluxes are
@@ -230,10 +241,12 @@ class CentralScheme {
     double* __restrict phi = phi_.data();
     double* __restrict h_new = h_new_.data();
     const double* __restrict held = held_.data();
+    const double h_dry = sh_.h_dry;
 #pragma omp simd
     for (int k = first - 1; k < end; ++k) {
-      dhs[k] = Limiter::slope(hs[k] - hs[k - 1], hs[k + 1] - hs[k]);
-      dms[k] = Limiter::slope(ms[k] - ms[k - 1], ms[k + 1] - ms[k]);
+      const double wet = (hs[k - 1] > h_dry) & (hs[k + 1] > h_dry) ? 1.0 : 0.0;  // first order at a dry front
+      dhs[k] = wet * Limiter::slope(hs[k] - hs[k - 1], hs[k + 1] - hs[k]);
+      dms[k] = wet * Limiter::slope(ms[k] - ms[k - 1], ms[k + 1] - ms[k]);
       // mass through x_{k+1/2}: the part of staggered cell k right of it, less what was there, plus
       // what left through the centre x_{k+1}
       const double through = 0.5 * hs[k] + 0.125 * dhs[k] - (0.5 * h[k + 1] - 0.125 * dh[k + 1]) + flux[k + 1];
@@ -247,7 +260,7 @@ class CentralScheme {
       negative |= h_new[i] < 0.0;
     }
     if (negative) keep_depth_positive(w, first, end);
-    commit(w, gate_momentum);
+    commit(w, dt, gate_momentum);
     return {phi[first - 1] * w.dx, -phi[end - 1] * w.dx};
   }
 
@@ -255,7 +268,7 @@ class CentralScheme {
   /// staggered reconstruction (a cell between two held interfaces stays at rest; the gate's momentum
   /// correction goes to the first cell), m := 0 on dry cells, u = m/h. The arrays are swapped, not
   /// copied (ghost cells are refilled at the start of every step).
-  void commit(State& w, double gate_momentum) {
+  void commit(State& w, double dt, double gate_momentum) {
     const int first = State::ghosts, end = State::ghosts + n_;
     const double* __restrict h_new = h_new_.data();
     const double* __restrict ms = ms_.data();
@@ -264,11 +277,30 @@ class CentralScheme {
     double* __restrict m_new = m_new_.data();
     double* __restrict u = w.u.data();
     const double h_dry = sh_.h_dry, beta_max = std::max(sh_.k_active, sh_.k_passive) * sh_.g_normal;
+    // Riemann invariants u -/+ 2 sqrt(beta h) of the old state (beta the larger, passive one), the
+    // bounds of the invariant domain (docs/physics.md, "Fronts"); hp_ and up_ are free by now
+    double* __restrict upper = hp_.data();
+    double* __restrict lower = up_.data();
+    const double* __restrict h = w.h.data();
+    const double gain = dt * std::abs(sh_.g_along);  // the most gravity can add in a step
+#pragma omp simd
+    for (int i = first - 2; i <= end + 1; ++i) {
+      const double c2 = 2.0 * std::sqrt(beta_max * h[i]);
+      upper[i] = u[i] + c2, lower[i] = u[i] - c2;
+    }
     double fastest = 0.0, total = 0.0;
 #pragma omp simd reduction(max : fastest) reduction(+ : total)
     for (int i = first; i < end; ++i) {
       const double m = held[i - 1] * held[i] != 0.0 ? 0.0 : 0.5 * (ms[i - 1] + ms[i]) + 0.125 * (dms[i - 1] - dms[i]);
       m_new[i] = h_new[i] > h_dry ? m + (i == first ? gate_momentum : 0.0) : 0.0;
+      const double hi = std::max({upper[i - 2], upper[i - 1], upper[i], upper[i + 1], upper[i + 2]}) + gain;
+      const double lo = std::min({lower[i - 2], lower[i - 1], lower[i], lower[i + 1], lower[i + 2]}) - gain;
+      const double c2 = 2.0 * std::sqrt(beta_max * h_new[i]);
+      const double v = m_new[i] / std::max(h_new[i], h_dry);
+      // the new state inside the invariant domain u + 2c <= hi, u - 2c >= lo of its stencil: the
+      // speed is reduced (never reversed) where a thin cell would outrun the characteristics
+      const double bounded = v > 0.0 ? std::min(v, std::max(hi - c2, 0.0)) : std::max(v, std::min(lo + c2, 0.0));
+      m_new[i] = bounded == v ? m_new[i] : bounded * h_new[i];
       u[i] = m_new[i] / std::max(h_new[i], h_dry);
       // SavageHutter::max_speed; the CFL bound needs no more than single precision (a vectorised
       // float square root costs a quarter of a double one: 10 % of the step)
@@ -282,7 +314,8 @@ class CentralScheme {
   }
 
   /// Replaces the mass flux through an end by its exact value: zero for a wall, the gate's delivery
-  /// q dt for an open gate, the scheme's own for outflow. The gate's momentum flux q u_s + beta h^2/2
+  /// q dt for a flux gate, the scheme's own for outflow and for a state gate, the latter capped at
+  /// what the silo still holds (mass and momentum flux scaled alike in the step that empties it). The gate's momentum flux q u_s + beta h^2/2
   /// replaces the scheme's, with h the larger of the opening h_s and the depth against the gate:
   /// when the flow backs up above the opening, the silo's front plate takes its pressure like a wall.
   /// Returns the gate's momentum correction for the first cell (0 for the other ends).
@@ -290,8 +323,15 @@ class CentralScheme {
     switch (end.type) {
       case End::Type::wall: phi_[k] = 0.0; return 0.0;
       case End::Type::outflow: return 0.0;
+      case End::Type::gate_state: {
+        const double volume = phi_[k] * w.dx;  // m^2 per width, the scheme's own flux through the gate
+        if (!(volume > end.remaining)) return 0.0;
+        const double share = end.remaining / volume;
+        phi_[k] *= share;
+        return (share - 1.0) * interface_momentum_flux(w, k, dt, lambda);
+      }
       case End::Type::gate: {
-        const double beta = sh_.k(w.u[k + 1] - w.u[k], w.dx) * sh_.g_normal;
+        const double beta = sh_.k(sh_.rise(w.h[k], w.u[k], w.h[k + 1], w.u[k + 1]) > 0.0) * sh_.g_normal;
         const double q = end.depth * end.velocity;
         const double h_gate = std::max(end.depth, w.h[k + 1]);
         const double gate_momentum = lambda * (end.share * q * end.velocity + 0.5 * beta * h_gate * h_gate);
@@ -307,7 +347,7 @@ class CentralScheme {
   /// and pressure as seen from cell k), less half of its gravity and friction impulse.
   double interface_momentum_flux(const State& w, int k, double dt, double lambda) const {
     const double trial = staggered(w, dt, lambda).trial_momentum(k);
-    const double beta = sh_.k(w.u[k + 1] - w.u[k], w.dx) * sh_.g_normal;
+    const double beta = sh_.k(staggered(w, dt, lambda).extends(k)) * sh_.g_normal;
     const double gravity_and_friction = (ms_[k] - trial) + dt * sh_.g_along * 0.5 * (hp_[k] + hp_[k + 1]);
     return 0.5 * ms_[k] + 0.125 * dms_[k] - (0.5 * w.m[k + 1] - 0.125 * dm_[k + 1]) + flux_[k + 1] * up_[k + 1] +
            lambda * 0.5 * beta * hp_[k + 1] * hp_[k + 1] - 0.5 * gravity_and_friction;

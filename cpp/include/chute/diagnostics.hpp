@@ -22,6 +22,7 @@ struct Gauge {
   double density = 1500.0;    // kg/m^3, bulk density, scales the wall force
   double beta = 0.0;          // m/s^2, passive beta = K_pass g cos(zeta): pressure at the wall, Froude number
   bool wall = true;           // the downstream end is a wall (else wall_force, wall_pressure are NaN)
+  double dry_depth = 0.0;     // m, a cell deeper than this is wet (u_max_wet)
 };
 
 /// Speeds within this fraction of u_max count as the maximum: in a uniform stream the position of
@@ -50,6 +51,8 @@ struct Diagnostics {
   double x_u_max = 0.0;
   // m/s, mean speed sum(h |u|) / sum(h) over all cells (0 when empty)
   double u_mean = 0.0;
+  // m/s, largest |u| over every wet cell (h > dry_depth), films included: the rest criterion
+  double u_max_wet = 0.0;
   // m, depth of the last cell, next to the downstream end
   double h_wall = 0.0;
   // m, downstream edge (j + 1) dx of the downstream-most deep cell (0 if none)
@@ -76,6 +79,7 @@ inline Diagnostics diagnose(const State& w, const Gauge& g) {
   int last_deep = -1;
   for (int j = 0; j < w.cells; ++j) {
     area += h[j], momentum += h[j] * std::abs(u[j]);
+    if (h[j] > g.dry_depth) d.u_max_wet = std::max(d.u_max_wet, std::abs(u[j]));
     if (!(h[j] > g.front_depth)) continue;
     last_deep = j;
     d.u_max = std::max(d.u_max, std::abs(u[j]));
@@ -134,8 +138,8 @@ struct Events {
   // m/s, impact_velocity(state) at impact_time
   double impact_velocity = undefined;
   // s, the first series row from which on, to the end of the run, the gate is closed (or there is none)
-  // and u_mean < output.stop_speed; NaN if the last row does not satisfy this. The mean speed, not
-  // u_max: the film at a deposit's toe (just above front_depth) keeps sliding at 0.3 m/s for good.
+  // and every wet cell is at rest, u_max_wet <= output.rest_froude sqrt(g H); NaN if the last row does
+  // not satisfy this.
   double stop_time = undefined;
 };
 

@@ -40,10 +40,13 @@ struct SavageHutter {
   double g_normal = 9.81;   // m/s^2, g cos(zeta): scales the pressure, beta = K g cos(zeta)
   double g_along = 0.0;     // m/s^2, g sin(zeta) (zero when net driving is switched off)
   double friction = 0.0;    // m/s^2, g cos(zeta) tan(delta): bound of the Coulomb bed friction
-  double h_dry = 1e-6;      // m, below this depth a cell is dry and u := 0
-  double active_strain = 0.5;  // 1/s, du/dx above which the flow counts as extending (K active)
+  double h_dry = 1e-6;      // m, below this depth a cell is dry and u := 0 (numerics.dry_ratio x H)
+  KSwitch k_switch = KSwitch::monotone;  // how a control volume is judged to extend (K active)
 
-  static SavageHutter from(const Scenario& s) {
+  /// The constants of scenario s; `scale` is its depth scale H (m, chute::depth_scale), of which the
+  /// dry depth is the fraction numerics.dry_ratio.
+  static SavageHutter from(const Scenario& s) { return from(s, depth_scale(s)); }
+  static SavageHutter from(const Scenario& s, double scale) {
     SavageHutter p;
     const double zeta = radians(s.channel.slope);
     const double g = s.physics.gravity;
@@ -62,15 +65,42 @@ struct SavageHutter {
       p.g_along = g * std::sin(zeta);
       if (s.physics.friction == Friction::coulomb) p.friction = g * std::cos(zeta) * std::tan(radians(s.material.bed_friction));
     }
-    p.h_dry = s.numerics.dry_depth;
-    p.active_strain = s.physics.active_strain_rate;
+    p.h_dry = s.numerics.dry_ratio * scale;
+    p.k_switch = s.physics.k_switch;
     return p;
   }
 
-  /// K for a control volume of width dx across which the velocity changes by du: active where the
-  /// flow extends, du/dx > active_strain, passive where it compresses, is uniform or at rest. The
-  /// small threshold keeps velocity noise of a settling deposit from flipping K (docs/physics.md).
-  double k(double du, double dx) const { return du > active_strain * dx ? k_active : k_passive; }
+  /// The velocity rise across [x_j, x_j+1] that the K rule judges: u_j+1 - u_j between wet cells;
+  /// across a dry front +1 where the wet cell moves into the dry one (the material spreads onto the
+  /// bed: extension, as in the fan of a dam break up to its front) and -1 where it does not; 0
+  /// between two dry cells. A dry cell has no velocity of its own (u := 0) to compare with.
+  double rise(double h_j, double u_j, double h_next, double u_next) const {
+    const bool wet = h_j > h_dry, wet_next = h_next > h_dry;
+    const double spreading = wet ? (u_j > 0.0 ? 1.0 : -1.0) : (u_next < 0.0 ? 1.0 : -1.0);
+    return wet & wet_next ? u_next - u_j : wet | wet_next ? spreading : 0.0;
+  }
+
+  /// Whether the control volume [x_j, x_j+1] extends (K active) or compresses, is uniform or at rest
+  /// (K passive), from the velocity rises across it, d = u_j+1 - u_j, and across its two
+  /// neighbours, d_left = u_j - u_j-1 and d_right = u_j+2 - u_j+1 (each as `rise` says) (Savage & Hutter 1989: K_act where
+  /// du/dx > 0). `sign`: d > 0. `monotone`: the velocity rises across the control volume and across
+  /// both neighbours, an extension resolved over three cells; a rise next to a fall, the grid-scale
+  /// velocity noise of a settling heap, is not extension. No threshold: the rule is scale-free and
+  /// extension at any strain rate stays active (docs/physics.md, "Which K").
+  bool extends(double d_left, double d, double d_right) const {
+    const bool monotone = k_switch == KSwitch::monotone;
+    return (d > 0.0) & (!monotone | ((d_left > 0.0) & (d_right > 0.0)));
+  }
+
+  /// The same at a cell centre j, from d_left = u_j - u_j-1 and d_right = u_j+1 - u_j: `sign`, the
+  /// central difference is positive; `monotone`, the velocity rises on both sides of the centre.
+  bool extends_at_centre(double d_left, double d_right) const {
+    const bool monotone = k_switch == KSwitch::monotone;
+    return monotone ? (d_left > 0.0) & (d_right > 0.0) : d_left + d_right > 0.0;
+  }
+
+  /// K of a control volume: active where it extends, else passive.
+  double k(bool extending) const { return extending ? k_active : k_passive; }
 
   /// Desingularised velocity: m/h on wet cells, 0 on dry ones.
   double velocity(double h, double m) const { return h > h_dry ? m / h : 0.0; }

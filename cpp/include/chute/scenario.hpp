@@ -4,6 +4,7 @@
 /// Reading and writing TOML lives in io/scenario_toml.hpp; this header has no dependencies.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <stdexcept>
 #include <string>
@@ -31,6 +32,8 @@ struct Material {
 
 enum class EarthPressure { savage_hutter, hydrostatic, fixed };
 enum class Friction { coulomb, none };
+/// How K is switched between active and passive (savage_hutter.hpp, SavageHutter::extends).
+enum class KSwitch { monotone, sign };
 
 struct PhysicsOptions {
   EarthPressure earth_pressure = EarthPressure::savage_hutter;
@@ -38,7 +41,7 @@ struct PhysicsOptions {
   Friction friction = Friction::coulomb;
   bool net_driving = true;  // false: the paper's "s = 0" (no along-slope gravity, no friction)
   double gravity = 9.81;    // m/s^2
-  double active_strain_rate = 0.5;  // 1/s, K is active only where du/dx exceeds this (0: any extension)
+  KSwitch k_switch = KSwitch::monotone;  // monotone: K active where u rises across the cell and a neighbour
 };
 
 enum class InitialKind { dry, dam_break, block };
@@ -71,12 +74,22 @@ struct MaterialRelease {
   bool operator==(const MaterialRelease& o) const { return name == o.name && volume == o.volume; }
 };
 
+/// What the silo gate prescribes (boundary.hpp, SiloGate; docs/physics.md "The silo gate").
+/// flux: the mass flux h_s u_s and its momentum flux, until inflow.volume has entered (exact volume).
+/// state: the state (h_s, u_s) beyond the gate; the scheme's own flux through x = 0 follows from it and
+///        from the flow inside, until inflow.volume has entered.
+/// reservoir: the flux h_s u with u throttled from u_s to 0 as the depth at the gate rises from h_s
+///        to the silo's material height (a drowned orifice), until inflow.volume has entered.
+enum class InflowModel { flux, state, reservoir };
+
 struct Inflow {
+  InflowModel model = InflowModel::state;
   double depth = 0.06;     // m, h_s
   double velocity = 0.37;  // m/s, u_s
   double volume = 15.0;    // litres through the channel width; the gate closes when it has entered
   std::vector<HydrographPoint> hydrograph;  // optional; if non-empty it replaces depth/velocity
   std::vector<MaterialRelease> materials;   // optional; released in order, volumes summing to `volume`
+  double silo_height = 0.0;  // m, reservoir: material height in the silo; 0: h_s + u_s^2 / (2 g cos(zeta))
 };
 
 enum class BoundaryKind { inflow, wall, outflow };
@@ -90,7 +103,7 @@ struct Numerics {
   int cells = 2000;                  // cells on [0, length]
   std::string limiter = "minmod";    // minmod | woodward | superbee | vanleer
   double cfl = 0.45;                 // Courant number, <= 0.5
-  double dry_depth = 1e-6;           // m, below this a cell is dry: u := 0
+  double dry_ratio = 1e-5;           // a cell thinner than dry_ratio x depth_scale is dry: u := 0
   double min_time_step = 1e-10;      // s, a CFL step shorter than this stops the run as a fault
   double mass_tolerance = 1e-9;      // relative drift of the mass balance that stops the run as a fault
 };
@@ -99,8 +112,8 @@ struct Output {
   double t_end = 10.0;                // s
   std::vector<double> times;          // s, snapshot times (t_end is always the last snapshot)
   double series_interval = 0.005;     // s, spacing of rows in the series group; 0 = every step
-  double front_depth = 1e-4;          // m, depth above which a cell counts as reached by the flow
-  double stop_speed = 0.01;           // m/s, the flow has stopped once the mean speed stays below this
+  double front_ratio = 0.01;          // a cell deeper than front_ratio x depth_scale is reached by the flow
+  double rest_froude = 1e-3;          // at rest: every wet cell has |u| <= rest_froude sqrt(g depth_scale)
   double checkpoint_interval = 0.0;   // s of wall-clock time between checkpoints; 0 = none
   long long checkpoint_steps = 0;     // time steps between checkpoints; 0 = none
 };
@@ -115,6 +128,22 @@ struct Scenario {
   Numerics numerics;
   Output output;
 };
+
+/// m, the scenario's depth scale H: the deepest of the silo gate's opening (and hydrograph depths) and
+/// the initial depths, or `initial_max` (the deepest cell of an initial state given as arrays). Every
+/// depth threshold is a fraction of H and every speed threshold a fraction of sqrt(g H), so that a
+/// scenario scaled by Froude similarity (lengths x L, times and velocities x sqrt(L)) scales exactly.
+/// H = 0 for a channel that holds nothing and receives nothing.
+inline double depth_scale(const Scenario& s, double initial_max = 0.0) {
+  double h = initial_max;
+  if (s.boundary.upstream == BoundaryKind::inflow) {
+    h = std::max(h, s.inflow.hydrograph.empty() ? s.inflow.depth : 0.0);
+    for (const auto& row : s.inflow.hydrograph) h = std::max(h, row.depth);
+  }
+  if (s.initial.kind == InitialKind::dam_break) h = std::max({h, s.initial.depth_left, s.initial.depth_right});
+  if (s.initial.kind == InitialKind::block) h = std::max(h, s.initial.depth);
+  return h;
+}
 
 /// The paper's panel times up to t_end: panel 2 at 1.00 s, one panel every 0.2655 s (Figs. 3, 9);
 /// at most `max_count` of them (so t_end = inf or 1e12 cannot exhaust the memory).

@@ -50,7 +50,7 @@ inline State initial_state(const Scenario& s) {
     if (ini.kind == InitialKind::block && x >= ini.from && x < ini.to) h = ini.depth, u = ini.velocity;
     const int i = w.first() + j;
     w.h[i] = h;
-    w.u[i] = h > s.numerics.dry_depth ? u : 0.0;
+    w.u[i] = h > s.numerics.dry_ratio * depth_scale(s) ? u : 0.0;
     w.m[i] = h * w.u[i];
   }
   return w;
@@ -66,7 +66,7 @@ inline State initial_state(const Scenario& s, const Eigen::ArrayXd& h, const Eig
     throw std::invalid_argument("initial h must be finite and >= 0, u finite");
   State w(n, s.channel.length / n);
   w.depth() = h;
-  w.u.segment(State::ghosts, n) = (h > s.numerics.dry_depth).select(u, 0.0);
+  w.u.segment(State::ghosts, n) = (h > s.numerics.dry_ratio * depth_scale(s, h.maxCoeff())).select(u, 0.0);
   w.momentum() = w.depth() * w.u.segment(State::ghosts, n);
   return w;
 }
@@ -74,11 +74,7 @@ inline State initial_state(const Scenario& s, const Eigen::ArrayXd& h, const Eig
 class Simulation {
  public:
   explicit Simulation(const Scenario& s) : Simulation(s, initial_state(s)) {}
-  Simulation(const Scenario& s, State initial)
-      : scenario_(s), physics_(SavageHutter::from(s)), state_(std::move(initial)), gate_(s.inflow, s.channel.width),
-        gauge_{s.channel.width, s.output.front_depth, s.material.density, physics_.k_passive * physics_.g_normal,
-               s.boundary.downstream == BoundaryKind::wall},
-        tracers_(release_volumes(s), s.numerics.cells), initial_volume_(diagnose(state_, gauge_).volume) {}
+  Simulation(const Scenario& s, State initial) : Simulation(s, std::move(initial), depth_scale(s, initial.depth().maxCoeff())) {}
 
   /// Continues a run of scenario s from a checkpoint; std::invalid_argument if it does not fit s.
   Simulation(const Scenario& s, const ResumeState& r) : Simulation(s) {
@@ -97,6 +93,9 @@ class Simulation {
     speed_ = r.speed, outflow_ = r.outflow, initial_volume_ = r.initial_volume, events_ = r.events;
     started_ = true;
   }
+
+  /// m, the run's depth scale H (chute::depth_scale), of which every depth threshold is a fraction.
+  double scale() const { return scale_; }
 
   /// The state to continue from after the last step (or before the first).
   ResumeState resume_state() const {
@@ -132,6 +131,13 @@ class Simulation {
   const Scenario& scenario() const { return scenario_; }
 
  private:
+  Simulation(const Scenario& s, State&& initial, double scale)
+      : scenario_(s), scale_(scale), physics_(SavageHutter::from(s, scale)), state_(std::move(initial)),
+        gate_(s.inflow, s.channel.width, physics_.g_normal),
+        gauge_{s.channel.width, s.output.front_ratio * scale, s.material.density, physics_.k_passive * physics_.g_normal,
+               s.boundary.downstream == BoundaryKind::wall, physics_.h_dry},
+        tracers_(release_volumes(s), s.numerics.cells), initial_volume_(diagnose(state_, gauge_).volume) {}
+
   /// m^2 per unit width of each material, in release order.
   static std::vector<double> release_volumes(const Scenario& s) {
     std::vector<double> out;
@@ -141,7 +147,7 @@ class Simulation {
 
   End end_for(BoundaryKind kind, double dt) const {
     switch (kind) {
-      case BoundaryKind::inflow: return gate_.end_for_step(t_, dt);
+      case BoundaryKind::inflow: return gate_.end_for_step(t_, dt, state_.h[state_.first()]);
       case BoundaryKind::wall: return {End::Type::wall};
       case BoundaryKind::outflow: return {End::Type::outflow};
     }
@@ -155,13 +161,14 @@ class Simulation {
   }
 
   /// One series row to the observer. A row is at rest when the gate is closed (or there is none) and
-  /// u_mean < output.stop_speed; the stop time is the first row of the last run of rows at rest.
+  /// every wet cell is slower than output.rest_froude sqrt(g H) (u_max_wet); the stop time is the
+  /// first row of the last run of rows at rest.
   template <class Observer>
   void send_sample(Observer& observer) {
     const double width = scenario_.channel.width;
     const Diagnostics d = diagnose(state_, gauge_);
     const bool gate_open = scenario_.boundary.upstream == BoundaryKind::inflow && gate_.open();
-    const bool at_rest = !gate_open && d.u_mean < scenario_.output.stop_speed;
+    const bool at_rest = !gate_open && !(d.u_max_wet > rest_speed());
     if (!at_rest)
       events_.stop_time = undefined;
     else if (std::isnan(events_.stop_time))
@@ -215,7 +222,7 @@ class Simulation {
       const End down = end_for(scenario_.boundary.downstream, dt);
       const EndTransfer moved = scheme.step(state_, dt, up, down);
       if (tracers_.active()) tracers_.advance(scheme.interface_flux(), state_.depth(), gate_.released(), dx);
-      if (up.type == End::Type::gate) gate_.add_released(moved.upstream);
+      if (up.type == End::Type::gate || up.type == End::Type::gate_state) gate_.add_released(moved.upstream);
       if (up.type == End::Type::outflow) outflow_ -= moved.upstream;
       if (down.type == End::Type::outflow) outflow_ -= moved.downstream;
       t_ = lands ? target : t_ + dt;
@@ -269,7 +276,11 @@ class Simulation {
            " m/s (h = " + number(state_.h[i]) + " m, u = " + number(state_.u[i]) + " m/s) is in " + cell(fastest);
   }
 
+  /// m/s, output.rest_froude sqrt(g H): every wet cell slower than this is at rest.
+  double rest_speed() const { return scenario_.output.rest_froude * std::sqrt(scenario_.physics.gravity * scale_); }
+
   Scenario scenario_;
+  double scale_;  // m, depth scale H
   SavageHutter physics_;
   State state_;
   SiloGate gate_;
@@ -334,7 +345,7 @@ struct Recorder {
     const Diagnostics& d = s.diagnostics;
     r.time.push_back(s.time), r.released.push_back(s.released), r.outflow.push_back(s.outflow);
     r.volume.push_back(d.volume), r.u_max.push_back(d.u_max), r.x_u_max.push_back(d.x_u_max);
-    r.u_mean.push_back(d.u_mean), r.h_wall.push_back(d.h_wall), r.front.push_back(d.front);
+    r.u_mean.push_back(d.u_mean), r.u_max_wet.push_back(d.u_max_wet), r.h_wall.push_back(d.h_wall), r.front.push_back(d.front);
     r.shock.push_back(d.shock), r.shock_depth.push_back(d.shock_depth);
     r.support.push_back(d.support), r.deposited.push_back(d.deposited);
     r.wall_force.push_back(d.wall_force), r.wall_pressure.push_back(d.wall_pressure);

@@ -156,11 +156,12 @@ inline const std::vector<Column>& series_columns() {
       {"volume", &Series::volume, "m3", "volume in the channel"},
       {"released", &Series::released, "m3", "volume released through the upstream boundary"},
       {"outflow", &Series::outflow, "m3", "volume that left through the boundaries"},
-      {"u_max", &Series::u_max, "m s-1", "largest speed over cells deeper than front_depth"},
+      {"u_max", &Series::u_max, "m s-1", "largest speed over cells reached by the flow (deeper than front_ratio H)"},
       {"x_u_max", &Series::x_u_max, "m", "position of u_max (downstream-most on ties)"},
       {"h_wall", &Series::h_wall, "m", "depth in the cell next to the downstream end"},
-      {"front", &Series::front, "m", "downslope-most point deeper than front_depth (0 when dry)"},
+      {"front", &Series::front, "m", "downslope-most point deeper than front_ratio H (0 when dry)"},
       {"u_mean", &Series::u_mean, "m s-1", "mean speed, sum(h |u|) / sum(h)"},
+      {"u_max_wet", &Series::u_max_wet, "m s-1", "largest speed over every wet cell, films included"},
       {"shock", &Series::shock, "m", "granular jump position, x_u_max upstream of the jump (NaN: no jump)"},
       {"shock_depth", &Series::shock_depth, "m", "steepest depth rise downstream of x_u_max (NaN: no jump)"},
       {"shock_speed", &Series::shock_speed, "m s-1", "time derivative of shock (NaN where undefined)"},
@@ -182,7 +183,7 @@ inline const std::vector<EventAttribute>& event_attributes() {
   static const std::vector<EventAttribute> attrs = {
       {"impact_time", &Events::impact_time, "s", "first time the front reaches the downstream end"},
       {"impact_velocity", &Events::impact_velocity, "m s-1", "mean velocity of the last 5% of the channel then"},
-      {"stop_time", &Events::stop_time, "s", "time from which on the gate is closed and u_mean < stop_speed"}};
+      {"stop_time", &Events::stop_time, "s", "time from which on the gate is closed and every wet cell is at rest (u_max_wet <= rest_froude sqrt(g H))"}};
   return attrs;
 }
 

@@ -219,6 +219,10 @@ inline const std::string& read_string(const toml::node& n, const std::string& wh
 template <class E>
 using Names = std::vector<std::pair<std::string_view, E>>;
 inline Names<Friction> names(Friction) { return {{"coulomb", Friction::coulomb}, {"none", Friction::none}}; }
+inline Names<KSwitch> names(KSwitch) { return {{"monotone", KSwitch::monotone}, {"sign", KSwitch::sign}}; }
+inline Names<InflowModel> names(InflowModel) {
+  return {{"flux", InflowModel::flux}, {"state", InflowModel::state}, {"reservoir", InflowModel::reservoir}};
+}
 inline Names<InitialKind> names(InitialKind) {
   return {{"dry", InitialKind::dry}, {"dam-break", InitialKind::dam_break}, {"block", InitialKind::block}};
 }
@@ -492,7 +496,7 @@ inline const std::vector<KeySpec>& specs() {
       choice(CHUTE_KEY(physics, friction), "a friction law"),
       boolean(CHUTE_KEY(physics, net_driving)),
       real(CHUTE_KEY(physics, gravity), gt(0)),
-      real(CHUTE_KEY(physics, active_strain_rate), ge(0)),
+      choice(CHUTE_KEY(physics, k_switch), "a K switching rule"),
       choice(CHUTE_KEY(initial, kind), "an initial state"),
       real(CHUTE_KEY(initial, position), any()),
       real(CHUTE_KEY(initial, depth_left), ge(0)),
@@ -501,24 +505,26 @@ inline const std::vector<KeySpec>& specs() {
       real(CHUTE_KEY(initial, to), any()),
       real(CHUTE_KEY(initial, depth), ge(0)),
       real(CHUTE_KEY(initial, velocity), any()),
+      choice(CHUTE_KEY(inflow, model), "an inflow model"),
       real(CHUTE_KEY(inflow, depth), gt(0)),
       real(CHUTE_KEY(inflow, velocity), ge(0)),
       real(CHUTE_KEY(inflow, volume), ge(0)),
       hydrograph(),
       materials(),
+      real(CHUTE_KEY(inflow, silo_height), ge(0)),
       choice(CHUTE_KEY(boundary, upstream), "an upstream boundary"),
       choice(CHUTE_KEY(boundary, downstream), "a downstream boundary", {"wall", "outflow"}),
       cells(),
       limiter(),
       real(CHUTE_KEY(numerics, cfl), gt(0).le(0.5)),
-      real(CHUTE_KEY(numerics, dry_depth), gt(0).lt(1)),
+      real(CHUTE_KEY(numerics, dry_ratio), gt(0).lt(1e-2)),
       real(CHUTE_KEY(numerics, min_time_step), gt(0)),
       real(CHUTE_KEY(numerics, mass_tolerance), gt(0).lt(1)),
       real(CHUTE_KEY(output, t_end), gt(0)),
       times(),
       real(CHUTE_KEY(output, series_interval), ge(0)),
-      real(CHUTE_KEY(output, front_depth), gt(0)),
-      real(CHUTE_KEY(output, stop_speed), gt(0)),
+      real(CHUTE_KEY(output, front_ratio), gt(0).lt(1)),
+      real(CHUTE_KEY(output, rest_froude), gt(0).lt(1)),
       real(CHUTE_KEY(output, checkpoint_interval), ge(0)),
       integer(CHUTE_KEY(output, checkpoint_steps), ge(0)),
   };
@@ -544,9 +550,23 @@ inline const KeySpec* find_spec(const std::string& key) {
   return nullptr;
 }
 
-/// A valid key one edit away, else one with the same name in another table (`[numerics] t_end`), else
+/// Keys of earlier versions, and what replaced them.
+inline const std::vector<std::pair<std::string_view, std::string_view>>& removed_keys() {
+  static const std::vector<std::pair<std::string_view, std::string_view>> table{
+      {"physics.active_strain_rate",
+       "removed: K switching has no dimensional threshold now; use physics.k_switch = \"monotone\" or \"sign\""},
+      {"numerics.dry_depth", "removed: thresholds scale with the scenario now; use numerics.dry_ratio, a fraction of the depth scale"},
+      {"output.front_depth", "removed: thresholds scale with the scenario now; use output.front_ratio, a fraction of the depth scale"},
+      {"output.stop_speed", "removed: thresholds scale with the scenario now; use output.rest_froude, a fraction of sqrt(g H)"},
+  };
+  return table;
+}
+
+/// A removed key's replacement, else a valid key one edit away, else one with the same name in another table (`[numerics] t_end`), else
 /// the closest within three edits.
 inline std::string key_hint(const std::string& key) {
+  for (const auto& [old_key, replacement] : removed_keys())
+    if (key == old_key) return " (" + std::string(replacement) + ")";
   const auto all = keys();
   for (const auto& k : all)  // one letter off: a slip in the right table
     if (edit_distance(key, k) == 1) return " (did you mean '" + k + "'?)";
@@ -580,6 +600,15 @@ inline void check_relations(const Scenario& s, const Origin& at) {
                                    " are not a block in the channel: allowed 0 <= from < to <= " + length);
     if (!(init.depth > 0))
       fail(at("initial.depth"), "initial.depth = 0 is out of range for a block: allowed depth > 0");
+  }
+  if (s.inflow.model == InflowModel::reservoir && s.inflow.silo_height > 0) {
+    double opening = s.inflow.hydrograph.empty() ? s.inflow.depth : 0.0;
+    for (const auto& row : s.inflow.hydrograph) opening = std::max(opening, row.depth);
+    if (!(s.inflow.silo_height > opening))
+      fail(at("inflow.silo_height"), "inflow.silo_height = " + number(s.inflow.silo_height) +
+                                         " does not exceed the gate opening " + number(opening) +
+                                         " m: allowed silo_height > the opening (inflow.depth and hydrograph depths), "
+                                         "or 0 for the head of the free discharge");
   }
   if (s.boundary.upstream == BoundaryKind::inflow && !(s.inflow.volume > 0))
     fail(at("inflow.volume"), "inflow.volume = 0 is out of range with boundary.upstream = \"inflow\": "
