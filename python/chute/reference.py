@@ -11,13 +11,15 @@ for avalanches by Tai et al. (2002) and Pudasaini & Kroener (2008, sec. II) for
 (paper eq. 1; K active where the flow extends, passive otherwise; docs/physics.md). The steps, in the
 order of ``CentralScheme::step``:
 
-1. ghost cells (three per end): a wall mirrors the state, outflow copies the last cell;
+1. ghost cells (three per end): a wall mirrors the state's deviation from a balanced linear profile
+   (h about it, m odd), outflow copies the last cell;
 2. predictor: limited differences w'_j = L(w_j - w_j-1, w_j+1 - w_j) and the half-step values
    w_j^{n+1/2} = w_j - (lambda/2) A(w_j) w'_j + (dt/2) s, A = [[0, 1], [beta h - u^2, 2u]], Coulomb
    friction as a projection; the static hold of every interface between two cells at rest;
 3. staggered corrector on [x_j, x_j+1]: the average of the reconstruction minus the flux difference
    at the half step, the pressure with one K per control volume, gravity, friction over dt;
-4. projection back to the cell centres (depth in flux form through x_j+1/2, momentum averaged);
+4. projection back to the cell centres (depth in flux form through x_j+1/2, never against the flow
+   of both neighbours; momentum averaged);
    positivity repair of the staggered and of the final depths by scaling outgoing fluxes;
 5. the CFL step dt = C dx / max(|u| + sqrt(K_max g cos(zeta) h)), the speed after a step taken with
    a single-precision square root as in the C++, landing exactly on each output time.
@@ -137,15 +139,34 @@ class NocReference:
         self.beta_passive = physics.k_passive * physics.g_normal
 
     # 1. ghost cells (boundary.hpp, fill_ghosts)
-    def fill_ghosts(self, h, m, u):
+    def wall_rise(self, h, end, upstream):
+        """Depth rise per cell of the balanced state a wall's ghosts continue (CentralScheme::wall_rise):
+        the interior's rise at the wall, clamped to what static friction holds for K in [K_act, K_pass]."""
+        if end != "wall":
+            return 0.0
+        sh, g, n = self.sh, GHOSTS, self.n
+        edge = g if upstream else g + n - 1
+        if h[edge] <= sh.h_dry:
+            return 0.0
+        rise = h[edge + 1] - h[edge] if upstream else h[edge] - h[edge - 1]
+        pushed, held = sh.g_along - sh.friction, sh.g_along + sh.friction
+        lo = pushed / (self.beta_passive if pushed >= 0.0 else self.beta_active)
+        hi = held / (self.beta_active if held >= 0.0 else self.beta_passive)
+        return min(max(rise, min(lo, hi) * self.dx), max(lo, hi) * self.dx)
+
+    def fill_ghosts(self, h, m, u, rise_up, rise_down):
         g, end = GHOSTS, GHOSTS + self.n
         for k in range(g):
             lo, lo_in = g - 1 - k, (g + k if self.upstream == "wall" else g)
             hi, hi_in = end + k, (end - 1 - k if self.downstream == "wall" else end - 1)
-            sign_lo = -1.0 if self.upstream == "wall" else 1.0
-            sign_hi = -1.0 if self.downstream == "wall" else 1.0
-            h[lo], m[lo], u[lo] = h[lo_in], sign_lo * m[lo_in], sign_lo * u[lo_in]
-            h[hi], m[hi], u[hi] = h[hi_in], sign_hi * m[hi_in], sign_hi * u[hi_in]
+            if self.upstream == "wall":
+                h[lo], m[lo], u[lo] = max(h[lo_in] + -1.0 * (2 * k + 1) * rise_up, 0.0), -m[lo_in], -u[lo_in]
+            else:
+                h[lo], m[lo], u[lo] = h[lo_in], m[lo_in], u[lo_in]
+            if self.downstream == "wall":
+                h[hi], m[hi], u[hi] = max(h[hi_in] + 1.0 * (2 * k + 1) * rise_down, 0.0), -m[hi_in], -u[hi_in]
+            else:
+                h[hi], m[hi], u[hi] = h[hi_in], m[hi_in], u[hi_in]
 
     # 2. predictor, and the static hold of the interfaces x_{i+1/2}
     def predictor(self, h, m, u, dt, lam):
@@ -180,15 +201,17 @@ class NocReference:
             if end == "wall":
                 self.held[k] = 1.0 if (m[k] == 0.0 and m[k + 1] == 0.0 and into * sh.g_along >= -sh.friction) else 0.0
 
-    def mirror_predicted(self, edge, outward):
+    def mirror_predicted(self, edge, outward, rise):
+        """Half-step ghosts: depth mirrored about the balanced profile, u and the mass flux odd."""
         for k in range(1, GHOSTS):
             ghost, image = edge + outward * k, edge - outward * (k - 1)
-            self.hp[ghost], self.up[ghost], self.flux[ghost] = self.hp[image], -self.up[image], -self.flux[image]
+            self.hp[ghost] = max(self.hp[image] + float(outward) * (2 * k - 1) * rise, 0.0)
+            self.up[ghost], self.flux[ghost] = -self.up[image], -self.flux[image]
 
-    def mirror_staggered(self, wall_cell, outward):
+    def mirror_staggered(self, wall_cell, outward, rise):
         self.ms[wall_cell] = 0.0
         ghost, image = wall_cell + outward, wall_cell - outward
-        self.hs[ghost], self.ms[ghost] = self.hs[image], -self.ms[image]
+        self.hs[ghost], self.ms[ghost] = max(self.hs[image] + float(outward) * 2 * rise, 0.0), -self.ms[image]
 
     # 3. staggered corrector over [x_k, x_k+1], k = 1 .. n + 2 GHOSTS - 3
     def staggered_depth(self, h, k):
@@ -247,7 +270,11 @@ class NocReference:
         # mass through x_{k+1/2}: right half of staggered cell k, less what was there, plus what left
         # through the centre x_{k+1}
         through = 0.5 * hs[k] + 0.125 * self.dhs[k] - (0.5 * h[kp] - 0.125 * self.dh[kp]) + self.flux[kp]
-        self.phi[k] = np.where(self.held[k] != 0.0, 0.0, through)
+        # no mass against the flow where both neighbours move the same way (or one rests)
+        down = (u[k] >= 0.0) & (u[kp] >= 0.0) & (u[k] + u[kp] > 0.0)
+        up = (u[k] <= 0.0) & (u[kp] <= 0.0) & (u[k] + u[kp] < 0.0)
+        along = np.where(down, np.maximum(through, 0.0), np.where(up, np.minimum(through, 0.0), through))
+        self.phi[k] = np.where(self.held[k] != 0.0, 0.0, along)
         if self.upstream == "wall":
             self.phi[g - 1] = 0.0
         if self.downstream == "wall":
@@ -292,18 +319,19 @@ class NocReference:
         """Advances (h, m, u) by dt; returns the new (h, m) (u in place) and the largest wave speed."""
         g, n = GHOSTS, self.n
         lam = dt / self.dx
-        self.fill_ghosts(h, m, u)
+        rise_up, rise_down = self.wall_rise(h, self.upstream, True), self.wall_rise(h, self.downstream, False)
+        self.fill_ghosts(h, m, u, rise_up, rise_down)
         self.predictor(h, m, u, dt, lam)
         self.hold_ends(m)
         if self.upstream == "wall":
-            self.mirror_predicted(g, -1)
+            self.mirror_predicted(g, -1, rise_up)
         if self.downstream == "wall":
-            self.mirror_predicted(g + n - 1, +1)
+            self.mirror_predicted(g + n - 1, +1, rise_down)
         self.corrector(h, m, u, dt, lam)
         if self.upstream == "wall":
-            self.mirror_staggered(g - 1, -1)
+            self.mirror_staggered(g - 1, -1, rise_up)
         if self.downstream == "wall":
-            self.mirror_staggered(g + n - 1, +1)
+            self.mirror_staggered(g + n - 1, +1, rise_down)
         return self.project(h, m, u)
 
 

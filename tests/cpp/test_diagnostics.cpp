@@ -287,7 +287,9 @@ TEST(DiagnosticsRun, PaperCaseImpactShockSupportWallForceAndStop) {
       EXPECT_LT(sr.u_mean[k], s.output.stop_speed) << "t = " << sr.time[k];
     }
   EXPECT_GT(sr.deposited.back(), 0.85 * sr.released.back());
-  EXPECT_GT(sr.support.back(), 0.8);  // the deposit's toe (docs/physics.md: 0.89 m at t = 10 s)
+  // the deposit's toe: 0.78 m here (400 cells) since the toe film drains into the heap; 0.89 m before,
+  // when the film sliding at the toe counted (docs/verification.md)
+  EXPECT_GT(sr.support.back(), 0.7);
 }
 
 TEST(DiagnosticsRun, NoImpactNoStopWhileTheGateIsOpen) {

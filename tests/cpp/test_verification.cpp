@@ -185,11 +185,12 @@ TEST(StaticHeap, EverySlopeInsideTheFrictionBoundStaysBitwiseAtRest) {
 // ---------------------------------------------------------------------------------------------
 // Lake at rest, ideal fluid (K = 1, no friction). Flat bed: a uniform layer between walls is
 // bitwise at rest (every difference vanishes). Inclined bed: the horizontal free surface is
-// dh/dx = tan(zeta). In the interior the scheme is well balanced to round-off: the pressure term
+// dh/dx = tan(zeta)/K. In the interior the scheme is well balanced to round-off: the pressure term
 // beta hbar (h_k+1 - h_k) and gravity dt g sin(zeta) hbar share hbar, and every limiter returns the
-// common slope of a linear profile. At a wall it is not: the mirror ghost (h even) makes the wall
-// cell a maximum, its limited slope is 0, and gravity there is unbalanced. The spurious velocity
-// is first order in dx, confined to the cells at the walls, and does not grow (measured, 2 s and 10 s).
+// common slope of a linear profile. At a wall the ghosts mirror the deviation from that profile
+// (CentralScheme::wall_rise, fill_ghosts): they continue the lake beyond the wall, so the wall cell's
+// limited slope is the lake's too. (The plain mirror, h even, made the wall cell a maximum with slope
+// 0 and gravity unbalanced there: a first-order spurious velocity, 4.2e-3 m/s on 800 cells at 30 deg.)
 TEST(LakeAtRest, FlatBedIsBitwiseAtRestForEveryLimiter) {
   for (std::string_view name : limiter_names()) {
     Scenario s = ideal_fluid(1.0, 0.0, 200);
@@ -204,58 +205,51 @@ TEST(LakeAtRest, FlatBedIsBitwiseAtRestForEveryLimiter) {
   }
 }
 
-TEST(LakeAtRest, InclinedBedInteriorBalancedToRoundOff) {
-  // one step from the inclined lake: only the cells within the stencil of a wall may move
+TEST(LakeAtRest, InclinedBedOneStepBalancedToRoundOffUpToTheWalls) {
+  // one step from the inclined lake: no cell moves, not even at the walls
   for (std::string_view name : limiter_names())
-    for (double zeta : {10.0, 30.0}) {
+    for (double zeta : {10.0, 30.0, -30.0}) {
       Scenario s = ideal_fluid(1.0, zeta, 200);
       const double dx = 1.0 / 200, tz = std::tan(radians(zeta));
       State w(200, dx);
-      for (int j = 0; j < 200; ++j) w.h[w.first() + j] = 0.05 + tz * w.centre(j);
+      for (int j = 0; j < 200; ++j) w.h[w.first() + j] = 0.6 + tz * w.centre(j);
       const SavageHutter p = SavageHutter::from(s);
       const State w0 = w;
       with_limiter(std::string(name), [&](auto limiter) {
         CentralScheme<decltype(limiter)>(p, 200).step(w, 0.4 * dx / p.max_speed(w.h.maxCoeff(), 0.0), End{}, End{});
       });
-      double interior = 0.0, at_walls = 0.0;
-      for (int j = 0; j < 200; ++j) {
-        const double du = std::abs(w.u[w.first() + j]);
-        (j < 4 || j >= 196 ? at_walls : interior) = std::max(j < 4 || j >= 196 ? at_walls : interior, du);
-      }
-      EXPECT_LT(interior, 1e-14) << name << " " << zeta;
-      EXPECT_GT(at_walls, 1e-8) << name << " " << zeta;  // the wall cells do move (measured 2-5e-7 m/s)
-      for (int j = 4; j < 196; ++j) EXPECT_NEAR(w.h[w.first() + j], w0.h[w.first() + j], 4e-16) << name << " " << j;  // 1 ulp
+      EXPECT_LT(w.velocity().abs().maxCoeff(), 1e-14) << name << " " << zeta;  // measured <= 5e-17 m/s
+      for (int j = 0; j < 200; ++j) EXPECT_NEAR(w.h[w.first() + j], w0.h[w.first() + j], 4e-16) << name << " " << j;  // 1 ulp
     }
 }
 
-TEST(LakeAtRest, InclinedBedSpuriousVelocityAtTheWallsIsFirstOrder) {
-  for (double zeta : {10.0, 30.0}) {
-    std::vector<double> peak, middle;
-    for (int n : {100, 200, 400, 800}) {
-      Scenario s = ideal_fluid(1.0, zeta, n);
-      s.output.t_end = 2.0;
-      const double dx = 1.0 / n, tz = std::tan(radians(zeta));
-      Eigen::ArrayXd h(n);
-      for (int j = 0; j < n; ++j) h[j] = 0.05 + tz * (j + 0.5) * dx;
-      Simulation sim(s, initial_state(s, h, Eigen::ArrayXd::Zero(n)));
-      double umax = 0.0, umid = 0.0;
-      run(sim, [&](double) {
-        const auto u = sim.state().velocity();
-        umax = std::max(umax, u.abs().maxCoeff());
-        umid = std::max(umid, u.segment(n * 2 / 5, n / 5).abs().maxCoeff());
-      });
-      peak.push_back(umax), middle.push_back(umid);
-    }
-    std::printf("[ lake %2.0f deg ] max|u| N=100..800: %.2e %.2e %.2e %.2e  orders %.2f %.2f %.2f; middle fifth %.2e ... %.2e\n",
-                zeta, peak[0], peak[1], peak[2], peak[3], std::log2(peak[0] / peak[1]), std::log2(peak[1] / peak[2]),
-                std::log2(peak[2] / peak[3]), middle[0], middle[3]);
-    for (std::size_t k = 0; k + 1 < peak.size(); ++k) {
-      EXPECT_GT(std::log2(peak[k] / peak[k + 1]), 0.9) << zeta;  // measured 0.94-0.98
-      EXPECT_LT(middle[k], 0.1 * peak[k]) << zeta;               // it is the walls' (measured 1.6-5.4 %)
-    }
-    const double c = std::sqrt(g * std::cos(radians(zeta)) * 0.05);
-    EXPECT_LT(peak.back(), 0.01 * c) << zeta;  // measured 4.2e-3 m/s at 30 deg, 800 cells
-  }
+TEST(LakeAtRest, InclinedBedAgainstWallsStaysAtRestToRoundOffForEveryLimiter) {
+  // 2 s between two walls; zeta > 0 has the deep end at the downstream wall, zeta < 0 at the
+  // upstream one; K = 2 (fixed) has the surface at dh/dx = tan(zeta)/2
+  for (std::string_view name : limiter_names())
+    for (double zeta : {10.0, 30.0, -30.0})
+      for (double k : {1.0, 2.0})
+        for (int n : {100, 800}) {
+          Scenario s = ideal_fluid(1.0, zeta, n);
+          if (k != 1.0) s.physics.earth_pressure = EarthPressure::fixed, s.physics.fixed_k = k;
+          s.numerics.limiter = std::string(name);
+          s.output.t_end = 2.0;
+          const double dx = 1.0 / n, tz = std::tan(radians(zeta)) / k;
+          Eigen::ArrayXd h(n);
+          for (int j = 0; j < n; ++j) h[j] = 0.35 + tz * ((j + 0.5) * dx - 0.5);
+          Simulation sim(s, initial_state(s, h, Eigen::ArrayXd::Zero(n)));
+          double umax = 0.0, dh = 0.0;
+          const Result r = run(sim, [&](double) {
+            umax = std::max(umax, sim.state().velocity().abs().maxCoeff());
+            dh = std::max(dh, (sim.state().depth() - h).abs().maxCoeff());
+          });
+          ASSERT_TRUE(r.complete) << r.message;
+          if (n == 800 && k == 1.0)
+            std::printf("[ lake %+3.0f deg %-8s] 800 cells, 2 s (%lld steps): max|u| %.1e m/s, max|h - h0| %.1e m\n", zeta,
+                        std::string(name).c_str(), r.steps, umax, dh);
+          EXPECT_LT(umax, 1e-12) << name << " " << zeta << " K " << k << " " << n;  // measured <= 3e-14 m/s
+          EXPECT_LT(dh, 1e-13) << name << " " << zeta << " K " << k << " " << n;
+        }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -424,3 +418,41 @@ INSTANTIATE_TEST_SUITE_P(SlopesAndLimiters, Stopping,
                          [](const auto& info) {
                            return "zeta" + std::to_string(int(std::get<0>(info.param))) + "_" + std::get<1>(info.param);
                          });
+
+// ---------------------------------------------------------------------------------------------
+// A frictional deposit against a wall comes to rest: a 10 cm block on the last 0.3 m of a 1 m chute
+// (delta 22, phi 33, Savage-Hutter K) slumps against the downstream wall. On 30 and 35 deg, by 8 s
+// every cell deeper than 10 um must have |u| < 1 mm/s (measured: 0 with vanleer, 0-2e-4 m/s with
+// minmod and woodward), the gradients between cells deeper than 1 mm inside the static bound, the
+// volume conserved. Superbee is left out: at 35 deg its toe still creeps at 8e-3 m/s at 15 s
+// (docs/verification.md).
+TEST(FrictionalDeposit, AgainstAWallComesToRest) {
+  for (const char* limiter : {"minmod", "woodward", "vanleer"})
+    for (double zeta : {30.0, 35.0}) {
+      const int n = 400;
+      Scenario s = channel(1.0, zeta, n, BoundaryKind::wall, BoundaryKind::wall);
+      s.numerics.limiter = limiter;
+      s.initial.kind = InitialKind::block;
+      s.initial.from = 0.7, s.initial.to = 1.0, s.initial.depth = 0.1, s.initial.velocity = 0.0;
+      s.output.t_end = 8.0, s.output.times = {8.0};
+      const Result r = simulate(s);
+      ASSERT_TRUE(r.complete) << r.message;
+      const double dx = 1.0 / n;
+      double moving = 0.0, volume = 0.0, lo = 1e9, hi = -1e9;
+      for (int j = 0; j < n; ++j) {
+        if (r.h(0, j) > 1e-5) moving = std::max(moving, std::abs(r.u(0, j)));
+        volume += r.h(0, j) * dx;
+        if (j + 1 < n && r.h(0, j) > 1e-3)
+          lo = std::min(lo, (r.h(0, j + 1) - r.h(0, j)) / dx), hi = std::max(hi, (r.h(0, j + 1) - r.h(0, j)) / dx);
+      }
+      const SavageHutter p = SavageHutter::from(s);
+      const double s_lo = (p.g_along - p.friction) / (p.k_passive * p.g_normal);
+      const double s_hi = (p.g_along + p.friction) / (p.k_active * p.g_normal);
+      std::printf("[ deposit %2.0f deg %-8s] max|u| (h > 10 um) at 8 s %.1e m/s; dh/dx %.3f ... %.3f (bound %.3f ... %.3f)\n",
+                  zeta, limiter, moving, lo, hi, s_lo, s_hi);
+      EXPECT_LT(moving, 1e-3) << limiter << " " << zeta;
+      EXPECT_GE(lo, s_lo * (1.0 - 1e-9)) << limiter << " " << zeta;
+      EXPECT_LE(hi, s_hi * (1.0 + 1e-9)) << limiter << " " << zeta;
+      EXPECT_NEAR(volume, 0.03, 1e-13) << limiter << " " << zeta;
+    }
+}

@@ -62,17 +62,22 @@ class SiloGate {
   double released_ = 0.0;
 };
 
-/// Fills the ghost cells of one end: mirror images for a wall (h even, m and u odd), copies of the
-/// last cell for outflow (zero gradient), the gate state for an open gate.
-inline void fill_ghosts(State& w, const End& end, bool upstream) {
+/// Fills the ghost cells of one end: for a wall the mirror image of the deviation from a balanced
+/// state whose depth rises by `rise` per cell (h_j+1 - h_j; 0 is the plain mirror): the ghost depth
+/// continues that linear profile beyond the wall, h_ghost = h_image + rise (x_ghost - x_image)/dx,
+/// never below 0, and m and u are odd; copies of the last cell for outflow (zero gradient); the gate
+/// state for an open gate.
+inline void fill_ghosts(State& w, const End& end, bool upstream, double rise = 0.0) {
   const int g = State::ghosts;
+  const double outward = upstream ? -1.0 : 1.0;
   for (int k = 0; k < g; ++k) {
     const int ghost = upstream ? g - 1 - k : w.end() + k;
     const int mirror = upstream ? g + k : w.end() - 1 - k;
     const int edge = upstream ? g : w.end() - 1;
     switch (end.type) {
       case End::Type::wall:
-        w.h[ghost] = w.h[mirror], w.m[ghost] = -w.m[mirror], w.u[ghost] = -w.u[mirror];
+        w.h[ghost] = std::max(w.h[mirror] + outward * (2 * k + 1) * rise, 0.0);
+        w.m[ghost] = -w.m[mirror], w.u[ghost] = -w.u[mirror];
         break;
       case End::Type::outflow:
         w.h[ghost] = w.h[edge], w.m[ghost] = w.m[edge], w.u[ghost] = w.u[edge];

@@ -35,16 +35,17 @@ class CentralScheme {
 
   /// Advances w by dt with the given end conditions; returns the volumes that crossed the ends.
   EndTransfer step(State& w, double dt, const End& upstream, const End& downstream) {
-    fill_ghosts(w, upstream, true);
-    fill_ghosts(w, downstream, false);
+    const double rise_up = wall_rise(w, upstream, true), rise_down = wall_rise(w, downstream, false);
+    fill_ghosts(w, upstream, true, rise_up);
+    fill_ghosts(w, downstream, false, rise_down);
     const double lambda = dt / w.dx;
     predictor(w, dt, lambda);
     hold_ends(w, upstream, downstream);
-    if (upstream.type == End::Type::wall) mirror_predicted(State::ghosts, -1);
-    if (downstream.type == End::Type::wall) mirror_predicted(State::ghosts + n_ - 1, +1);
+    if (upstream.type == End::Type::wall) mirror_predicted(State::ghosts, -1, rise_up);
+    if (downstream.type == End::Type::wall) mirror_predicted(State::ghosts + n_ - 1, +1, rise_down);
     staggered_corrector(w, dt, lambda);
-    if (upstream.type == End::Type::wall) mirror_staggered(State::ghosts - 1, -1);
-    if (downstream.type == End::Type::wall) mirror_staggered(State::ghosts + n_ - 1, +1);
+    if (upstream.type == End::Type::wall) mirror_staggered(State::ghosts - 1, -1, rise_up);
+    if (downstream.type == End::Type::wall) mirror_staggered(State::ghosts + n_ - 1, +1, rise_down);
     return project(w, dt, lambda, upstream, downstream);
   }
 
@@ -83,20 +84,39 @@ class CentralScheme {
     end_interface(downstream, State::ghosts + n_ - 1, +1.0);
   }
 
-  /// A wall is the mirror line of the flow: ghost values are the mirror images of the half-step
-  /// values (h even; u and the mass flux odd), gravity included.
-  void mirror_predicted(int edge, int outward) {
+  /// The depth rise per cell (h_j+1 - h_j) of the balanced state whose deviation a wall mirrors (see
+  /// fill_ghosts): the interior's own rise at the wall, brought into the range that the static hold
+  /// can keep at rest, |g sin(zeta) - K g cos(zeta) dh/dx| <= g cos(zeta) tan(delta) for some K in
+  /// [K_act, K_pass]. Without friction and with one K this is the lake at rest, dh/dx = tan(zeta)/K,
+  /// whatever the interior: the wall is then well balanced. 0 (the plain mirror) at a dry wall cell.
+  double wall_rise(const State& w, const End& end, bool upstream) const {
+    if (end.type != End::Type::wall) return 0.0;
+    const int edge = upstream ? w.first() : w.end() - 1;
+    if (w.h[edge] <= sh_.h_dry) return 0.0;
+    const double rise = upstream ? w.h[edge + 1] - w.h[edge] : w.h[edge] - w.h[edge - 1];
+    const double pushed = sh_.g_along - sh_.friction, held = sh_.g_along + sh_.friction;  // per unit mass
+    const double lo = pushed / (pushed >= 0.0 ? beta_passive_ : beta_active_);
+    const double hi = held / (held >= 0.0 ? beta_active_ : beta_passive_);
+    return std::clamp(rise, std::min(lo, hi) * w.dx, std::max(lo, hi) * w.dx);
+  }
+
+  /// A wall is the mirror line of the flow's deviation from the balanced state: ghost values are the
+  /// mirror images of the half-step values (h even about the balanced profile rising by `rise` per
+  /// cell; u and the mass flux odd), gravity included.
+  void mirror_predicted(int edge, int outward, double rise) {
     for (int k = 1; k <= State::ghosts - 1; ++k) {
       const int ghost = edge + outward * k, image = edge - outward * (k - 1);
-      hp_[ghost] = hp_[image], up_[ghost] = -up_[image], flux_[ghost] = -flux_[image];
+      hp_[ghost] = std::max(hp_[image] + outward * (2 * k - 1) * rise, 0.0);
+      up_[ghost] = -up_[image], flux_[ghost] = -flux_[image];
     }
   }
 
-  /// The staggered cell centred on a wall holds no momentum (odd about the wall); beyond it, images.
-  void mirror_staggered(int wall_cell, int outward) {
+  /// The staggered cell centred on a wall holds no momentum (odd about the wall); beyond it, images
+  /// (depth about the balanced profile, as above).
+  void mirror_staggered(int wall_cell, int outward, double rise) {
     ms_[wall_cell] = 0.0;
     const int ghost = wall_cell + outward, image = wall_cell - outward;
-    hs_[ghost] = hs_[image], ms_[ghost] = -ms_[image];
+    hs_[ghost] = std::max(hs_[image] + outward * 2 * rise, 0.0), ms_[ghost] = -ms_[image];
   }
 
   /// Limited differences and the half-step values w_i^{n+1/2} = w_i - (lambda/2) A(w_i) dw_i + (dt/2) s,
@@ -230,6 +250,7 @@ class CentralScheme {
     double* __restrict phi = phi_.data();
     double* __restrict h_new = h_new_.data();
     const double* __restrict held = held_.data();
+    const double* __restrict u = w.u.data();
 #pragma omp simd
     for (int k = first - 1; k < end; ++k) {
       dhs[k] = Limiter::slope(hs[k] - hs[k - 1], hs[k + 1] - hs[k]);
@@ -237,7 +258,13 @@ class CentralScheme {
       // mass through x_{k+1/2}: the part of staggered cell k right of it, less what was there, plus
       // what left through the centre x_{k+1}
       const double through = 0.5 * hs[k] + 0.125 * dhs[k] - (0.5 * h[k + 1] - 0.125 * dh[k + 1]) + flux[k + 1];
-      phi[k] = held[k] != 0.0 ? 0.0 : through;
+      // no mass against the flow: where both neighbours move the same way (or one of them rests),
+      // the staggered averaging's diffusion may slow the transfer but not reverse it (else a film
+      // sliding into a deposit's toe is spread back upslope as fast as it slides, for ever)
+      const bool down = (u[k] >= 0.0) & (u[k + 1] >= 0.0) & (u[k] + u[k + 1] > 0.0);
+      const bool up = (u[k] <= 0.0) & (u[k + 1] <= 0.0) & (u[k] + u[k + 1] < 0.0);
+      const double along = down ? std::max(through, 0.0) : up ? std::min(through, 0.0) : through;
+      phi[k] = held[k] != 0.0 ? 0.0 : along;
     }
     const double gate_momentum = impose_end(w, upstream, first - 1, dt, lambda) + impose_end(w, downstream, end - 1, dt, lambda);
     int negative = 0;
