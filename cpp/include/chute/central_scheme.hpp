@@ -140,12 +140,16 @@ class CentralScheme {
 #pragma omp simd
     for (int i = 1; i < last; ++i) {
       // static hold of the interface x_{i+1/2} (see hold_ends): the driving force per unit mass over
-      // K in [K_act, K_pass] spans [lo, hi]; held if it meets the friction bound. Bitwise & and |
-      // keep the loop branch-free.
+      // K in [K_act, K_pass] spans [lo, hi]; held if friction, with the least driving force of that
+      // range, brings both cells to rest within this step (for cells at rest: if the range meets
+      // the friction bound). Bitwise & and | keep the loop branch-free.
       const double rise = h[i + 1] - h[i];
       const double lo = along - std::max(act * rise, pass * rise), hi = along - std::min(act * rise, pass * rise);
+      const double least = lo > 0.0 ? lo : hi < 0.0 ? -hi : 0.0;  // smallest |driving force| over the range
+      const double stoppable = (bound - least) * dt;                // m/s friction can take beyond it
+      const bool stops = (std::abs(m[i]) <= stoppable * h[i]) & (std::abs(m[i + 1]) <= stoppable * h[i + 1]);
       const bool rest = (m[i] == 0.0) & (m[i + 1] == 0.0), dry = (h[i] <= h_dry) & (h[i + 1] <= h_dry);
-      held[i] = rest & (dry | ((lo <= bound) & (hi >= -bound))) ? 1.0 : 0.0;
+      held[i] = (rest & dry) | (stops & (stoppable >= 0.0)) ? 1.0 : 0.0;
 
       // limited differences; first order next to a dry cell, so that no limiter steepens a front
       // onto the dry bed beyond the model's characteristic speed (docs/physics.md, "Fronts")

@@ -138,8 +138,8 @@ struct Events {
   // m/s, impact_velocity(state) at impact_time
   double impact_velocity = undefined;
   // s, the first series row from which on, to the end of the run, the gate is closed (or there is none)
-  // and every wet cell is at rest, u_max_wet <= output.rest_froude sqrt(g H); NaN if the last row does
-  // not satisfy this.
+  // and every cell reached by the flow is at rest, u_max <= output.rest_froude sqrt(g H); NaN if the
+  // last row does not satisfy this.
   double stop_time = undefined;
 };
 

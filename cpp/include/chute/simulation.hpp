@@ -161,14 +161,15 @@ class Simulation {
   }
 
   /// One series row to the observer. A row is at rest when the gate is closed (or there is none) and
-  /// every wet cell is slower than output.rest_froude sqrt(g H) (u_max_wet); the stop time is the
-  /// first row of the last run of rows at rest.
+  /// every cell reached by the flow (deeper than output.front_ratio H) is slower than
+  /// output.rest_froude sqrt(g H) (u_max); the stop time is the first row of the last run of rows
+  /// at rest. Thinner films are left out: see docs/physics.md, "A deposit that comes to rest".
   template <class Observer>
   void send_sample(Observer& observer) {
     const double width = scenario_.channel.width;
     const Diagnostics d = diagnose(state_, gauge_);
     const bool gate_open = scenario_.boundary.upstream == BoundaryKind::inflow && gate_.open();
-    const bool at_rest = !gate_open && !(d.u_max_wet > rest_speed());
+    const bool at_rest = !gate_open && !(d.u_max > rest_speed());
     if (!at_rest)
       events_.stop_time = undefined;
     else if (std::isnan(events_.stop_time))
@@ -276,7 +277,7 @@ class Simulation {
            " m/s (h = " + number(state_.h[i]) + " m, u = " + number(state_.u[i]) + " m/s) is in " + cell(fastest);
   }
 
-  /// m/s, output.rest_froude sqrt(g H): every wet cell slower than this is at rest.
+  /// m/s, output.rest_froude sqrt(g H): a cell slower than this is at rest.
   double rest_speed() const { return scenario_.output.rest_froude * std::sqrt(scenario_.physics.gravity * scale_); }
 
   Scenario scenario_;
