@@ -122,6 +122,56 @@ TEST_F(Hdf5, RoundTrip) {
   H5Fclose(f);
 }
 
+// Two materials: names, the tracer columns (strata) and the deposit layers (isochrons) with their
+// units, descriptions and dimension scales; the resume group carries the isochrons taken so far.
+TEST_F(Hdf5, IsochronsRoundTrip) {
+  Result r = small_result();
+  r.materials = {"grey", "red"};
+  r.strata = Eigen::ArrayXXd::Random(6, 4).abs();
+  r.isochrons.resize(2, 4);
+  r.isochrons << 0.0, 0.01, 0.02, 0.03, 0.0, 0.015, 0.04, 0.05;
+  r.isochron_time = {0.75, 1.0};
+  chute::ResumeState resume;
+  resume.h = resume.m = resume.u = Eigen::ArrayXd::Zero(10);
+  resume.tracers = Eigen::ArrayXXd::Zero(2, 4);
+  resume.isochrons = Eigen::ArrayXXd::Zero(2, 4);
+  resume.isochrons.row(0) << 0.0, 0.01, 0.02, 0.025;
+  resume.isochron_time.resize(2);
+  resume.isochron_time << 0.75, chute::undefined;
+  chute::write_result(file("layers.h5"), r, &resume);
+  const chute::Checkpoint back = chute::read_checkpoint(file("layers.h5"));
+  expect_same(back.result, r);
+  EXPECT_EQ(back.result.materials, r.materials);
+  EXPECT_TRUE((back.result.isochrons == r.isochrons).all());
+  EXPECT_EQ(back.result.isochron_time, r.isochron_time);
+  EXPECT_TRUE((back.resume.isochrons == resume.isochrons).all());
+  ASSERT_EQ(back.resume.isochron_time.size(), 2);
+  EXPECT_EQ(back.resume.isochron_time[0], 0.75);
+  EXPECT_TRUE(std::isnan(back.resume.isochron_time[1]));
+
+  const hid_t f = H5Fopen(file("layers.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  for (const char* name : {"isochrons", "isochron_time"}) {
+    const hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
+    ASSERT_GE(d, 0) << name;
+    EXPECT_EQ(chute::h5detail::get_string(d, "units"), std::string(name) == "isochrons" ? "m" : "s");
+    EXPECT_NE(chute::h5detail::get_string(d, "long_name").find("isochron"), std::string::npos) << name;
+    const hid_t material = H5Dopen2(f, "material", H5P_DEFAULT);
+    EXPECT_GT(H5DSis_attached(d, material, 0), 0) << name;
+    if (std::string(name) == "isochrons") {
+      const hid_t x = H5Dopen2(f, "x", H5P_DEFAULT);
+      EXPECT_GT(H5DSis_attached(d, x, 1), 0);
+      H5Dclose(x);
+    }
+    H5Dclose(material);
+    H5Dclose(d);
+  }
+  H5Fclose(f);
+
+  r.isochrons.resize(2, 3);  // not (materials, cells)
+  EXPECT_NE(error_of([&] { chute::write_result(file("bad.h5"), r); }).find("isochrons"), std::string::npos);
+}
+
 TEST_F(Hdf5, EmptySeriesAndNoSnapshots) {
   Result r;
   r.x = Eigen::ArrayXd::LinSpaced(3, 0.5, 2.5);

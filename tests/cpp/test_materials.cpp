@@ -1,6 +1,8 @@
 // Successive release of materials and the strata of the deposit (paper sec. IV E, Fig. 8).
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "chute/chute.hpp"
 #include "chute/io/hdf5.hpp"
 #include "chute/io/scenario_toml.hpp"
@@ -58,6 +60,87 @@ TEST(Materials, EachIsConservedAndTheStrataFollowTheRelease) {
   EXPECT_GT(top(0, n - 1), 0.5 * (top(1, n - 1) - top(0, n - 1)));
 }
 
+/// The final deposit of a result (materials.hpp Isochrons): depth of the deep, subcritical cells
+/// (u^2 < beta h) of the last snapshot.
+Eigen::ArrayXd final_deposit(const chute::Scenario& s, const chute::Result& r) {
+  const chute::SavageHutter p = chute::SavageHutter::from(s);
+  const Eigen::Index last = r.h.rows() - 1;
+  const Eigen::ArrayXd h = r.h.row(last).transpose(), u = r.u.row(last).transpose();
+  return (h > s.output.front_depth && u * u < p.k_passive * p.g_normal * h).select(h, 0.0);
+}
+
+TEST(Materials, TheIsochronsLayTheReleasesOneUponAnother) {
+  const chute::Scenario s = chute::parse_scenario(five_colours, "fig8.toml");
+  const chute::Result r = chute::simulate(s);
+  ASSERT_TRUE(r.complete) << r.message;
+  const Eigen::Index layers = 5, n = r.x.size();
+  ASSERT_EQ(r.isochrons.rows(), layers);
+  ASSERT_EQ(r.isochrons.cols(), n);
+  ASSERT_EQ(r.isochron_time.size(), std::size_t(layers));
+  const Eigen::ArrayXd deposit = final_deposit(s, r);
+  const double dx = s.channel.length / n, per_material = 3e-3 / s.channel.width;  // m^2 per unit width
+  // nested, non-negative, taken in order, the last the final deposit
+  Eigen::ArrayXXd thickness(layers, n);
+  for (Eigen::Index k = 0; k < layers; ++k) {
+    thickness.row(k) = r.isochrons.row(k);
+    if (k > 0) thickness.row(k) -= r.isochrons.row(k - 1);
+    EXPECT_GE(thickness.row(k).minCoeff(), 0.0) << r.materials[k];
+    if (k > 0) {
+      EXPECT_GE(r.isochron_time[k], r.isochron_time[k - 1]) << r.materials[k];
+    }
+  }
+  EXPECT_EQ(r.isochron_time.back(), s.output.t_end);
+  EXPECT_TRUE((r.isochrons.row(layers - 1).transpose() == deposit).all());
+  EXPECT_LT((thickness.colwise().sum().transpose() - deposit).abs().maxCoeff(), 1e-15);
+  // every release came to rest before the end: each isochron earlier than t_end but the last
+  for (Eigen::Index k = 0; k + 1 < layers; ++k) EXPECT_LT(r.isochron_time[k], s.output.t_end) << r.materials[k];
+  // each layer holds its release's volume to 5% (measured on 400 cells: -1.4% for the first, +1.3% for
+  // the last; the heap's fill follows the release order only approximately: the stream's share at each
+  // isochron, the toe's film, the final settling)
+  for (Eigen::Index k = 0; k < layers; ++k) {
+    const double volume = thickness.row(k).sum() * dx;
+    std::printf("layer %s: %.4g l (release 3 l), isochron at %.3f s\n", r.materials[k].c_str(),
+                volume * s.channel.width * 1e3, r.isochron_time[k]);
+    EXPECT_NEAR(volume, per_material, 0.05 * per_material) << r.materials[k];
+  }
+  // strata from the bed to the top: at the wall every release, the first on the bed; each layer a
+  // segment from the wall, reaching further upslope than the one before (the heap grows upslope),
+  // and overlaid by the next wherever it lies; the last covers the deposit's whole surface
+  const Eigen::Array<bool, Eigen::Dynamic, 1> in_deposit = deposit > 1e-3;
+  Eigen::Index toe = n;  // upslope end of the layer before
+  for (Eigen::Index k = 0; k < layers; ++k) {
+    EXPECT_GT(thickness(k, n - 1), 0.0) << r.materials[k] << " at the wall";
+    const Eigen::Array<bool, Eigen::Dynamic, 1> here = in_deposit && thickness.row(k).transpose() > 0.0;
+    Eigen::Index first = n;
+    for (Eigen::Index j = 0; j < n; ++j)
+      if (here[j]) first = std::min(first, j);
+    const double overlaid = k + 1 < layers ? double((here && thickness.row(k + 1).transpose() > 0.0).count()) / double(here.count())
+                                           : double(here.count()) / double(in_deposit.count());
+    std::printf("layer %s: cells %ld..%ld, %s over %.3f\n", r.materials[k].c_str(), long(first), long(n),
+                k + 1 < layers ? "overlaid by the next" : "the deposit's surface", overlaid);
+    EXPECT_EQ(here.count(), n - first) << r.materials[k] << " is one segment from the wall";
+    EXPECT_LT(first, toe) << r.materials[k] << " reaches further upslope than the layer before";
+    EXPECT_GT(overlaid, 0.95) << r.materials[k];
+    toe = first;
+  }
+}
+
+TEST(Materials, AReleaseThatNeverRestsHasTheFinalStateAsItsIsochron) {
+  // stopped at 2 s, before the releases after the first have come to rest
+  const chute::Scenario s = chute::parse_scenario(five_colours, "fig8.toml", {"output.t_end=2.0", "output.times=[2.0]"});
+  const chute::Result r = chute::simulate(s);
+  ASSERT_TRUE(r.complete) << r.message;
+  const Eigen::ArrayXd deposit = final_deposit(s, r);
+  EXPECT_EQ(r.isochron_time.back(), 2.0);
+  EXPECT_EQ(r.isochron_time[3], 2.0);  // the fourth release is still in the silo at 2 s
+  for (Eigen::Index k = 0; k < 5; ++k) {
+    EXPECT_TRUE((r.isochrons.row(k).transpose() <= deposit).all());
+    if (r.isochron_time[k] == 2.0) {
+      EXPECT_TRUE((r.isochrons.row(k).transpose() == deposit).all());
+    }
+  }
+}
+
 TEST(Materials, StrataRoundTripThroughHdf5) {
   const chute::Result r = chute::simulate(chute::parse_scenario(five_colours, "fig8.toml", {"output.t_end=3.0", "output.times=[1.0, 3.0]"}));
   const std::string path = ::testing::TempDir() + "strata.h5";
@@ -65,6 +148,9 @@ TEST(Materials, StrataRoundTripThroughHdf5) {
   const chute::Result back = chute::read_result(path);
   EXPECT_EQ(back.materials, r.materials);
   EXPECT_TRUE((back.strata == r.strata).all());
+  ASSERT_EQ(back.isochrons.rows(), 5);
+  EXPECT_TRUE((back.isochrons == r.isochrons).all());
+  EXPECT_EQ(back.isochron_time, r.isochron_time);
 }
 
 }  // namespace

@@ -48,9 +48,9 @@ TEST(Resources, EstimateCountsTheArrays) {
   EXPECT_DOUBLE_EQ(e.snapshots, 8.0 * 2000 * 36 * 2 * 2);
   EXPECT_DOUBLE_EQ(e.series, 8.0 * 2002 * 16 * 2);
   EXPECT_DOUBLE_EQ(e.per_cell * 2000, e.grid + e.snapshots);
-  // materials add tracers to the grid and strata to every snapshot
+  // materials add tracers and isochrons to the grid and strata to every snapshot
   const Scenario m = parse_scenario("[inflow]\nmaterials = [{name = \"a\", volume = 5}, {name = \"b\", volume = 10}]");
-  EXPECT_DOUBLE_EQ(estimate_memory(m).grid, 8.0 * 2000 * (17 + 2 * 2));
+  EXPECT_DOUBLE_EQ(estimate_memory(m).grid, 8.0 * 2000 * (17 + 2 * 4));
   EXPECT_DOUBLE_EQ(estimate_memory(m).snapshots, 8.0 * 2000 * 36 * (2 + 2) * 2);
   // t_end listed last is one snapshot, not two; a series row every step is not counted
   const Scenario t = parse_scenario("[output]\ntimes = [0.5, 1]\nt_end = 1\nseries_interval = 0");

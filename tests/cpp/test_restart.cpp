@@ -62,6 +62,8 @@ void expect_identical(const Result& a, const Result& b) {
   EXPECT_TRUE(same_bits(a.h, b.h));
   EXPECT_TRUE(same_bits(a.u, b.u));
   EXPECT_TRUE(same_bits(a.strata, b.strata));
+  EXPECT_TRUE(same_bits(a.isochrons, b.isochrons));
+  EXPECT_TRUE(same_bits(a.isochron_time, b.isochron_time));
   EXPECT_EQ(a.materials, b.materials);
   for (const auto& c : h5detail::series_columns()) EXPECT_TRUE(same_bits(a.series.*c.member, b.series.*c.member)) << c.name;
   for (const auto& e : h5detail::event_attributes()) EXPECT_TRUE(same_bits(a.events.*e.member, b.events.*e.member)) << e.name;
@@ -91,6 +93,8 @@ TEST(Restart, InMemoryIsBitwiseTheUninterruptedRun) {
   for (const Scenario& s : {paper_case(), stratified_case(), dam_break_case()}) {
     const Result whole = simulate(s);
     ASSERT_TRUE(whole.complete) << whole.message;
+    if (!s.inflow.materials.empty())  // the first isochron is taken mid-run, so stops fall on both sides
+      EXPECT_LT(whole.isochron_time.front(), 0.75 * s.output.t_end);
     for (const long long stop : {1LL, whole.steps / 7, whole.steps / 2, whole.steps - 1}) {
       SCOPED_TRACE("stopped after step " + std::to_string(stop) + " of " + std::to_string(whole.steps));
       const Result again = resumed(s, stopped_run(s, stop));
@@ -138,6 +142,10 @@ TEST(Restart, RefusesAStateThatDoesNotFitTheScenario) {
   EXPECT_THROW(Simulation(finer, c.resume), std::invalid_argument);
   Scenario stratified = stratified_case();
   EXPECT_THROW(Simulation(stratified, c.resume), std::invalid_argument);
+  Checkpoint layered = stopped_run(stratified, 10);
+  EXPECT_NO_THROW(Simulation(stratified, layered.resume));
+  layered.resume.isochrons.resize(0, 0), layered.resume.isochron_time.resize(0);  // a build without isochrons
+  EXPECT_THROW(Simulation(stratified, layered.resume), std::invalid_argument);
   c.resume.time = -1.0;
   EXPECT_THROW(Simulation(s, c.resume), std::invalid_argument);
 }

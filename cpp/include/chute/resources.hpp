@@ -30,8 +30,9 @@ namespace resources {
 constexpr int state_doubles = 3;    // h, m, u (State)
 constexpr int scheme_doubles = 13;  // CentralScheme's work arrays
 constexpr int centre_doubles = 1;   // Result::x
-// per cell and material: the tracer depths and their interface transfers (MaterialTracers)
-constexpr int tracer_doubles = 2;
+// per cell and material: the tracer depths and their interface transfers (MaterialTracers), the
+// isochrons taken and the Result's layer tops (Isochrons)
+constexpr int tracer_doubles = 4;
 // a snapshot is held twice at the peak: by the Recorder and by the Result it fills (or by the Result
 // and the row-major copy that the HDF5 writer makes, or by the Result and its numpy arrays)
 constexpr int snapshot_copies = 2;

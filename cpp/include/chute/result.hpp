@@ -75,7 +75,11 @@ struct Result {
   Eigen::ArrayXXd u;                // m/s, (snapshot, cell), depth-averaged velocity
   Series series;
   std::vector<std::string> materials;  // names of the released materials, in release order (may be empty)
-  Eigen::ArrayXXd strata;           // m, (snapshot * materials + k, cell): top of layer k above the bed
+  Eigen::ArrayXXd strata;           // m, (snapshot * materials + k, cell): the column's tracer shares of
+                                    // materials 0..k stacked (depth-averaged composition, not layers)
+  Eigen::ArrayXXd isochrons;        // m, (material, cell): top of deposit layer k above the bed, nested;
+                                    // layer k lies between isochrons k-1 (the bed for k = 0) and k (materials.hpp)
+  std::vector<double> isochron_time;  // s, (material): when each isochron was taken (the final time if never)
   Events events;                    // impact and stop (diagnostics.hpp)
   long long steps = 0;              // time steps taken
   bool complete = false;            // false if the run stopped before t_end
@@ -98,6 +102,8 @@ struct ResumeState {
   Events events;
   Eigen::ArrayXd h, m, u;            // the padded state, ghosts included
   Eigen::ArrayXXd tracers;           // (material, cell) depth shares; empty without materials
+  Eigen::ArrayXXd isochrons;         // m, (material, cell) the deposit surfaces taken so far (0 rows not taken)
+  Eigen::ArrayXd isochron_time;      // s, (material) when each was taken, NaN if not yet
 };
 
 /// A checkpoint file: the result so far and the state to continue from.

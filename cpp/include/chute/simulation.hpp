@@ -78,7 +78,8 @@ class Simulation {
       : scenario_(s), physics_(SavageHutter::from(s)), state_(std::move(initial)), gate_(s.inflow, s.channel.width),
         gauge_{s.channel.width, s.output.front_depth, s.material.density, physics_.k_passive * physics_.g_normal,
                s.boundary.downstream == BoundaryKind::wall},
-        tracers_(release_volumes(s), s.numerics.cells), initial_volume_(diagnose(state_, gauge_).volume) {}
+        tracers_(release_volumes(s), s.numerics.cells), isochrons_(release_volumes(s), s.numerics.cells, gauge_.front_depth, gauge_.beta),
+        initial_volume_(diagnose(state_, gauge_).volume) {}
 
   /// Continues a run of scenario s from a checkpoint; std::invalid_argument if it does not fit s.
   Simulation(const Scenario& s, const ResumeState& r) : Simulation(s) {
@@ -88,10 +89,15 @@ class Simulation {
                                   std::to_string(padded) + " (numerics.cells + 6 ghosts)");
     if (r.tracers.rows() != tracers_.count() || (tracers_.active() && r.tracers.cols() != state_.cells))
       throw std::invalid_argument("the checkpoint's material tracers do not fit the scenario's inflow.materials");
+    if (r.isochrons.rows() != isochrons_.count() || r.isochron_time.size() != isochrons_.count() ||
+        (isochrons_.active() && r.isochrons.cols() != state_.cells))
+      throw std::invalid_argument("the checkpoint's isochrons do not fit the scenario's inflow.materials (a checkpoint "
+                                  "of a build without isochrons cannot be continued)");
     if (!(r.time >= 0.0 && r.time <= s.output.t_end) || r.steps < 0 || r.next_output < 0)
       throw std::invalid_argument("the checkpoint's time or step count is out of range");
     state_.h = r.h, state_.m = r.m, state_.u = r.u;
     if (tracers_.active()) tracers_.restore(r.tracers);
+    if (isochrons_.active()) isochrons_.restore(r.isochrons, r.isochron_time);
     gate_.add_released(r.released);
     t_ = r.time, steps_ = r.steps, next_output_ = std::size_t(r.next_output), next_sample_ = r.next_sample;
     speed_ = r.speed, outflow_ = r.outflow, initial_volume_ = r.initial_volume, events_ = r.events;
@@ -101,8 +107,9 @@ class Simulation {
   /// The state to continue from after the last step (or before the first).
   ResumeState resume_state() const {
     ResumeState r{t_, steps_, static_cast<long long>(next_output_), next_sample_, speed_, gate_.released(), outflow_,
-                  initial_volume_, events_, state_.h, state_.m, state_.u, {}};
+                  initial_volume_, events_, state_.h, state_.m, state_.u, {}, {}, {}};
     if (tracers_.active()) r.tracers = tracers_.depths();
+    if (isochrons_.active()) r.isochrons = isochrons_.surfaces(), r.isochron_time = isochrons_.taken_times();
     return r;
   }
 
@@ -128,6 +135,7 @@ class Simulation {
   const SavageHutter& physics() const { return physics_; }
   const Events& events() const { return events_; }  // so far
   const MaterialTracers& tracers() const { return tracers_; }
+  const Isochrons& isochrons() const { return isochrons_; }
   const std::vector<MaterialRelease>& materials() const { return scenario_.inflow.materials; }
   const Scenario& scenario() const { return scenario_; }
 
@@ -167,6 +175,7 @@ class Simulation {
     else if (std::isnan(events_.stop_time))
       events_.stop_time = t_;
     const Sample row{t_, gate_.released() * width, outflow_ * width, d};
+    if (isochrons_.active()) isochrons_.observe(t_, state_.depth(), state_.velocity(), state_.dx);
     observer.sample(row);
     check_mass_balance(row);
   }
@@ -276,6 +285,7 @@ class Simulation {
   Gauge gauge_;
   Events events_;
   MaterialTracers tracers_;  // inactive unless inflow.materials is given
+  Isochrons isochrons_;      // the deposit layers; inactive unless inflow.materials is given
   double initial_volume_ = 0.0;  // m^3
   double t_ = 0.0;
   long long steps_ = 0;
@@ -354,6 +364,11 @@ struct Recorder {
     const auto layers = static_cast<Eigen::Index>(out.materials.size());
     out.strata.resize(static_cast<Eigen::Index>(strata.size()) * layers, n);
     for (std::size_t k = 0; k < strata.size(); ++k) out.strata.middleRows(Eigen::Index(k) * layers, layers) = strata[k];
+    if (sim.isochrons().active()) {
+      const State& w = sim.state();
+      out.isochrons = sim.isochrons().tops(w.depth(), w.velocity());
+      out.isochron_time = sim.isochrons().times(sim.time());
+    }
     out.series.shock_speed = rate(out.series.time, out.series.shock);
     out.events = sim.events();
     out.steps = sim.steps();

@@ -11,8 +11,11 @@
 ///                    <name> (float64, NaN if it did not happen) for each of event_attributes(),
 ///                    provenance: chute_version, build_type, git_revision, compiler, host, started,
 ///                    finished (strings, times UTC ISO 8601), restarts (int64)
+///   with inflow.materials: /material (names, dimension scale), /strata (time, material, x) the
+///            tracer columns, /isochrons (material, x) the deposit layers' tops, /isochron_time (material)
 ///   /resume  (checkpoints and interrupted runs only) the state to continue from: datasets h, m, u
-///            (padded cells), tracers (material, cell); attributes for each of resume_attributes()
+///            (padded cells), tracers (material, cell), isochrons (material, cell) and isochron_time
+///            (material) as taken so far; attributes for each of resume_attributes()
 /// Not thread-safe: the serial HDF5 library must not be used from two threads at once.
 #pragma once
 
@@ -216,6 +219,10 @@ inline void validate(const Result& r) {
   const auto layers = Eigen::Index(r.materials.size());
   if (layers > 0 && (r.strata.rows() != nt * layers || r.strata.cols() != nx))
     throw std::runtime_error("strata must be (snapshots * materials, cells)");
+  if (r.isochrons.size() > 0 && (r.isochrons.rows() != layers || r.isochrons.cols() != nx))
+    throw std::runtime_error("isochrons must be (materials, cells)");
+  if (r.isochron_time.size() != (r.isochrons.size() > 0 ? std::size_t(layers) : 0))
+    throw std::runtime_error("isochron_time must have one value per material with the isochrons");
   for (const auto& c : series_columns())
     if ((r.series.*c.member).size() != r.series.size())
       throw std::runtime_error(std::string("series '") + c.name + "' has the wrong length");
@@ -231,8 +238,9 @@ inline Handle ordered(hid_t cls) {
   return p;
 }
 
-/// Materials released in sequence: `material` (names, a dimension scale) and `strata` (time,
-/// material, x), the top of each layer above the bed in release order (materials.hpp).
+/// Materials released in sequence: `material` (names, a dimension scale), `strata` (time, material,
+/// x), the tracer shares of each column stacked in release order, and the deposit's layers
+/// `isochrons` (material, x) with `isochron_time` (material) (materials.hpp).
 inline void write_strata(hid_t file, const Result& r, hid_t time_scale, hid_t x_scale) {
   const hsize_t nt = r.time.size(), nm = r.materials.size(), nx = hsize_t(r.x.size());
   std::vector<const char*> names;
@@ -246,10 +254,23 @@ inline void write_strata(hid_t file, const Result& r, hid_t time_scale, hid_t x_
   check(H5DSset_scale(m, "material"), "cannot make 'material' a dimension scale");
   using RowMajor = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   const RowMajor top = r.strata;
-  Handle d = put_dataset(file, "strata", {nt, nm, nx}, top.data(), "m", "top of each material's layer above the bed");
+  Handle d = put_dataset(file, "strata", {nt, nm, nx}, top.data(), "m",
+                         "materials' depth shares of each column stacked in release order (depth-averaged "
+                         "composition, not layers)");
   check(H5DSattach_scale(d, time_scale, 0), "cannot attach 'time' to strata");
   check(H5DSattach_scale(d, m, 1), "cannot attach 'material' to strata");
   check(H5DSattach_scale(d, x_scale, 2), "cannot attach 'x' to strata");
+  if (r.isochrons.size() == 0) return;
+  const RowMajor iso = r.isochrons;
+  Handle i = put_dataset(file, "isochrons", {nm, nx}, iso.data(), "m",
+                         "top of each material's deposit layer above the bed: the resting deposit's surface when "
+                         "the releases up to it had come to rest (nested; layer k between isochrons k-1 and k)");
+  check(H5DSattach_scale(i, m, 0), "cannot attach 'material' to isochrons");
+  check(H5DSattach_scale(i, x_scale, 1), "cannot attach 'x' to isochrons");
+  Handle it = put_dataset(file, "isochron_time", {nm}, r.isochron_time.data(), "s",
+                          "time each isochron was taken (the final time: the deposit's volume never reached it, "
+                          "and for the last)");
+  check(H5DSattach_scale(it, m, 0), "cannot attach 'material' to isochron_time");
 }
 
 /// A float64 dataset of any rank without units (the resume group is for the program, not for people).
@@ -273,6 +294,9 @@ inline void write_resume(hid_t file, const ResumeState& r) {
   using RowMajor = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   const RowMajor tracers = r.tracers;
   put_raw(g, "tracers", {hsize_t(tracers.rows()), hsize_t(tracers.cols())}, tracers.data());
+  const RowMajor isochrons = r.isochrons;
+  put_raw(g, "isochrons", {hsize_t(isochrons.rows()), hsize_t(isochrons.cols())}, isochrons.data());
+  put_raw(g, "isochron_time", {hsize_t(r.isochron_time.size())}, r.isochron_time.data());
 }
 
 inline void write_contents(hid_t file, const Result& r) {
@@ -429,6 +453,13 @@ inline void read_strata(hid_t file, Result& r) {
     throw std::runtime_error("strata must have shape (time, material, x)");
   using RowMajor = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   r.strata = Eigen::Map<const RowMajor>(top.data(), Eigen::Index(dims[0] * dims[1]), Eigen::Index(dims[2]));
+  if (H5Lexists(file, "isochrons", H5P_DEFAULT) <= 0) return;  // a file of a build without isochrons
+  const std::vector<double> iso = get_dataset(file, "isochrons", "isochrons", 2, dims);
+  if (dims != std::vector<hsize_t>{r.materials.size(), hsize_t(r.x.size())})
+    throw std::runtime_error("isochrons must have shape (material, x)");
+  r.isochrons = Eigen::Map<const RowMajor>(iso.data(), Eigen::Index(dims[0]), Eigen::Index(dims[1]));
+  r.isochron_time = get_dataset(file, "isochron_time", "isochron_time", 1, dims);
+  if (dims[0] != r.materials.size()) throw std::runtime_error("isochron_time must have shape (material)");
 }
 
 inline Result read_contents(hid_t file) {
@@ -480,6 +511,11 @@ inline ResumeState read_resume_group(hid_t g) {
   const std::vector<double> q = get_dataset(g, "resume/tracers", "tracers", 2, dims);
   using RowMajor = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   s.tracers = Eigen::Map<const RowMajor>(q.data(), Eigen::Index(dims[0]), Eigen::Index(dims[1]));
+  if (H5Lexists(g, "isochrons", H5P_DEFAULT) <= 0) return s;  // a checkpoint of a build without isochrons
+  const std::vector<double> iso = get_dataset(g, "resume/isochrons", "isochrons", 2, dims);
+  s.isochrons = Eigen::Map<const RowMajor>(iso.data(), Eigen::Index(dims[0]), Eigen::Index(dims[1]));
+  const std::vector<double> it = get_dataset(g, "resume/isochron_time", "isochron_time", 1, dims);
+  s.isochron_time = Eigen::Map<const Eigen::ArrayXd>(it.data(), Eigen::Index(it.size()));
   return s;
 }
 
