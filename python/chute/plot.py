@@ -120,20 +120,21 @@ class _Frame:
         xs, ys = zip(*corners)
         return (min(xs), max(xs)), (min(ys), max(ys))
 
-    def draw(self, a, result: Result, k: int, *, fill=True, color=SURFACE, linestyle="-", label=None):
-        """One snapshot k of result into axes a."""
+    def draw(self, a, result: Result, k: int, *, fill=True, color=SURFACE, linestyle="-", label=None,
+             strata="isochrons"):
+        """One snapshot k of result into axes a; strata: how materials are filled (see :func:`panels`)."""
         shown = self.shown(result.x)
         x, h = result.x[shown], result.h[k, shown]
         bx, by = self.xy(x, 0.0 * h)
         sx, sy = self.xy(x, h)
-        strata = getattr(result, "strata", None)
-        if fill and strata is not None and strata.shape[1]:  # the layers, first on the bed
+        tops = _layer_tops(result, k, strata)
+        if fill and tops:  # the layers, first on the bed
             below = 0.0 * h
-            for m, name in enumerate(result.materials):
-                top = strata[k, m, shown]
+            for m, top in tops:
+                top = top[shown]
                 lx, ly = self.xy(x, below)
                 ux, uy = self.xy(x, top)
-                a.fill(np.r_[lx, ux[::-1]], np.r_[ly, uy[::-1]], color=_colour(name, m), linewidth=0)
+                a.fill(np.r_[lx, ux[::-1]], np.r_[ly, uy[::-1]], color=_colour(result.materials[m], m), linewidth=0)
                 below = top
         elif fill:
             a.fill(np.r_[bx, sx[::-1]], np.r_[by, sy[::-1]], color=MASS, linewidth=0)
@@ -179,6 +180,32 @@ def _colour(name: str, m: int):
     return name if is_color_like(name) else f"C{m % 10}"
 
 
+STRATA = ("isochrons", "tracers")
+
+
+def _layer_tops(result: Result, k: int, strata: str) -> list:
+    """The material fills of snapshot k, bed upwards, as (material, top above the bed in m) pairs;
+    empty without materials.
+
+    "isochrons": the deposit's layers (Result.isochrons) taken by the snapshot's time, capped by its
+    depth, and above them the rest of the column (the heap still growing and the stream) in the colour
+    of the release being deposited, the first whose isochron is later (the last one's at the end).
+    "tracers": each column's tracer shares stacked in release order (Result.strata): the depth-averaged
+    composition of the column, not a vertical order."""
+    if strata not in STRATA:
+        raise ValueError(f"strata must be one of {', '.join(STRATA)}, got {strata!r}")
+    if not result.materials:
+        return []
+    if strata == "tracers":
+        return [] if result.strata is None else [(m, result.strata[k, m]) for m in range(len(result.materials))]
+    if result.isochrons is None:
+        return []
+    h, t = result.h[k], result.time[k]
+    done = int(np.count_nonzero(result.isochron_time <= t))  # taken in order: times do not decrease
+    tops = [(m, np.minimum(result.isochrons[m], h)) for m in range(done)]
+    return tops + [(min(done, len(result.materials) - 1), h)]
+
+
 def _index(result: Result, times) -> list[int]:
     if result.x.size == 0 or result.time.size == 0:
         raise ValueError("the result has no snapshots to plot")
@@ -189,7 +216,7 @@ def _index(result: Result, times) -> list[int]:
 
 
 def panels(result: Result, times: Sequence[float] | None = None, *, window: float | None = 1.0, ax=None,
-           exaggeration: float = 1.0, view: str = "bed"):
+           exaggeration: float = 1.0, view: str = "bed", strata: str = "isochrons"):
     """Depth profiles, one panel per snapshot, like Figs. 3 and 9 of Pudasaini & Kroener (2008).
 
     times: s, the snapshots nearest to these (default: every snapshot). window: m, show the last
@@ -197,10 +224,16 @@ def panels(result: Result, times: Sequence[float] | None = None, *, window: floa
     one per panel (default: a new Figure; stacked for the bed view, a grid of up to 4 columns for
     the inclined view). exaggeration: vertical exaggeration of the depth (1: true scale).
     view: "bed" (bed horizontal) or "inclined" (true geometry). A result with ``inflow.materials``
-    shows its strata, each material in its own colour (its name if that is a colour; Fig. 8).
+    shows its materials, each in its own colour (its name if that is a colour; Fig. 8), as strata:
+    "isochrons" (default) the deposit's layers, each between the isochrons of its release and the one
+    before (paper sec. IV E; the column above the layers taken by a panel's time in the colour of
+    the release being deposited); "tracers" each column's tracer shares stacked (the depth-averaged
+    composition of a column, which puts the releases side by side, not a vertical order).
     Returns the matplotlib Figure.
     """
     index = _index(result, times)
+    if strata not in STRATA:
+        raise ValueError(f"strata must be one of {', '.join(STRATA)}, got {strata!r}")
     frame = _Frame([result], [index], window, view, exaggeration)
     n = len(index)
     if ax is None:
@@ -218,7 +251,7 @@ def panels(result: Result, times: Sequence[float] | None = None, *, window: floa
             raise ValueError(f"ax has {len(axes)} axes for {n} panels")
         fig = axes[0].figure
     for a, k in zip(axes, index):
-        frame.draw(a, result, k)
+        frame.draw(a, result, k, strata=strata)
         frame.finish(a, result.time[k])
     frame.axis_labels(axes[-1], axes[len(axes) // 2] if view == "bed" else axes[0])
     return fig

@@ -71,8 +71,13 @@ class Result:
     x (cells,) m, cell centres; time (snapshots,) s; h (snapshots, cells) m, bed-normal depth;
     u (snapshots, cells) m/s, depth-averaged velocity; series, a :class:`Series`;
     materials, names of the materials released in sequence (``inflow.materials``, may be empty);
-    strata (snapshots, materials, cells) m, the top of each material's layer above the bed, in release
-    order (None without materials; paper sec. IV E, Fig. 8);
+    isochrons (materials, cells) m, the deposit's layers (paper sec. IV E, Fig. 8): the top of layer k
+    above the bed, nested, layer k lying between isochrons k-1 (the bed for k = 0) and k; each is the
+    heap's surface when the deposited volume reached that of releases 1..k, the last the final deposit
+    (``chute/materials.hpp`` Isochrons); isochron_time (materials,) s, when each was taken (the final
+    time for the last and for any never reached); both None without materials;
+    strata (snapshots, materials, cells) m, the tracer shares of each column stacked in release order:
+    the depth-averaged composition of a column, not layers (None without materials);
     impact_time (s), impact_velocity (m/s), stop_time (s), the events (floats, NaN if they did not
     happen; see ``chute.results.EVENTS``); steps, time steps taken; complete, False if the run
     stopped early (then message says why); scenario, the :class:`Scenario` that was run;
@@ -88,6 +93,8 @@ class Result:
         self.series = Series(data["series"])
         self.materials = tuple(data.get("materials", ()))
         self.strata = None if data.get("strata") is None else _frozen(data["strata"])
+        self.isochrons = None if data.get("isochrons") is None else _frozen(data["isochrons"])
+        self.isochron_time = None if data.get("isochron_time") is None else _frozen(data["isochron_time"])
         for name in EVENTS:
             setattr(self, name, float(data[name]))
         self.steps = int(data["steps"])
@@ -99,6 +106,7 @@ class Result:
     def _data(self) -> dict:
         return {"x": self.x, "time": self.time, "h": self.h, "u": self.u, "series": dict(self.series),
                 "materials": list(self.materials), "strata": self.strata,
+                "isochrons": self.isochrons, "isochron_time": self.isochron_time,
                 **{name: getattr(self, name) for name in EVENTS}, "steps": self.steps,
                 "complete": self.complete, "message": self.message, "scenario": self.scenario.toml,
                 "provenance": dict(self.provenance)}
@@ -141,7 +149,8 @@ class Result:
         return int(np.argmin(np.abs(self.time - t)))
 
     def to_xarray(self):
-        """An ``xarray.Dataset``: h, u on dims (time, x); the series on dim ``series_time``."""
+        """An ``xarray.Dataset``: h, u on dims (time, x); the series on dim ``series_time``; with
+        materials, strata (time, material, x), isochrons (material, x) and isochron_time (material)."""
         try:
             import xarray as xr
         except ImportError as e:
@@ -158,7 +167,14 @@ class Result:
         if self.strata is not None:
             coords["material"] = ("material", list(self.materials))
             data["strata"] = (("time", "material", "x"), self.strata,
-                              {"units": "m", "long_name": "top of each material's layer above the bed"})
+                              {"units": "m", "long_name": "materials' depth shares of each column stacked in "
+                               "release order (depth-averaged composition, not layers)"})
+        if self.isochrons is not None:
+            data["isochrons"] = (("material", "x"), self.isochrons,
+                                 {"units": "m", "long_name": "top of each material's deposit layer above the bed "
+                                  "(nested; layer k between isochrons k-1 and k)"})
+            data["isochron_time"] = ("material", self.isochron_time,
+                                     {"units": "s", "long_name": "time each isochron was taken"})
         return xr.Dataset(data, coords, attrs={"scenario": self.scenario.toml, "steps": self.steps,
                                                "complete": int(self.complete), "message": self.message,
                                                **{name: getattr(self, name) for name in EVENTS},

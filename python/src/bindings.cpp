@@ -74,6 +74,12 @@ py::dict to_dict(const chute::Result& r) {
     const py::ssize_t nt = py::ssize_t(r.time.size()), nm = py::ssize_t(r.materials.size()), nx = r.x.size();
     d["strata"] = to_numpy(r.strata).attr("reshape")(nt, nm, nx);
   }
+  d["isochrons"] = py::none();
+  d["isochron_time"] = py::none();
+  if (r.isochrons.size() > 0) {  // (material, x), (material)
+    d["isochrons"] = to_numpy(r.isochrons);
+    d["isochron_time"] = to_numpy(r.isochron_time.data(), py::ssize_t(r.isochron_time.size()));
+  }
   for (const auto& e : chute::h5detail::event_attributes()) d[e.name] = r.events.*e.member;
   d["steps"] = r.steps;
   d["complete"] = r.complete;
@@ -100,6 +106,10 @@ chute::Result from_dict(const py::dict& d) {
     const Array top = py::cast<Array>(d["strata"]);
     if (top.ndim() != 3) throw py::value_error("strata must be 3-D (time, material, x)");
     r.strata = Eigen::Map<const RowMajor>(top.data(), top.shape(0) * top.shape(1), top.shape(2));
+    if (d.contains("isochrons") && !d["isochrons"].is_none()) {
+      r.isochrons = to_eigen_2d(d["isochrons"], "isochrons");
+      r.isochron_time = to_vector(d["isochron_time"], "isochron_time");
+    }
   }
   for (const auto& e : chute::h5detail::event_attributes()) r.events.*e.member = d[e.name].cast<double>();
   r.steps = d["steps"].cast<long long>();

@@ -29,3 +29,14 @@ def coarse():
 @pytest.fixture(scope="session")
 def coarse_result(coarse):
     return chute.run(coarse)
+
+
+FIVE_COLOURS = [{"name": c, "volume": 3.0} for c in ("grey", "blue", "green", "yellow", "red")]
+
+
+@pytest.fixture(scope="session")
+def stratified_result():
+    """The paper's Fig. 8 release, 5 x 3 l, on 200 cells to rest (9 s)."""
+    return chute.run(chute.Scenario.default().with_values({
+        "inflow.materials": FIVE_COLOURS, "numerics.cells": 200, "output.t_end": 9.0,
+        "output.times": [2.0, 4.0, 9.0]}))

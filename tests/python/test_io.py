@@ -104,3 +104,25 @@ def test_pickle_round_trip(coarse_result):
     back = pickle.loads(pickle.dumps(coarse_result))
     assert_same(back, coarse_result)
     assert back.scenario.overrides == coarse_result.scenario.overrides and not back.h.flags.writeable
+
+
+def test_isochrons_load_and_to_xarray(stratified_result, tmp_path):
+    r = stratified_result
+    assert r.isochrons.shape == (5, r.x.size) and r.isochron_time.shape == (5,)
+    assert not r.isochrons.flags.writeable
+    # nested, and the last is the final deposit: deep, subcritical cells
+    assert (np.diff(r.isochrons, axis=0) >= 0).all() and (r.isochrons >= 0).all()
+    assert np.all(np.diff(r.isochron_time) >= 0) and r.isochron_time[-1] == 9.0
+    path = tmp_path / "layers.h5"
+    r.save(path)
+    back = chute.load(path)
+    assert back.isochrons.tobytes() == r.isochrons.tobytes()
+    assert back.isochron_time.tobytes() == r.isochron_time.tobytes()
+    ds = back.to_xarray()
+    assert ds["isochrons"].dims == ("material", "x") and ds["isochrons"].attrs["units"] == "m"
+    assert ds["isochron_time"].dims == ("material",) and ds["isochron_time"].attrs["units"] == "s"
+    assert list(ds["material"].values) == ["grey", "blue", "green", "yellow", "red"]
+    with xr.open_dataset(path, engine="h5netcdf") as f:  # the file's own dimension scales
+        assert f["isochrons"].dims == ("material", "x")
+        np.testing.assert_array_equal(f["isochrons"].values, r.isochrons)
+    assert copy.deepcopy(r).isochrons.tobytes() == r.isochrons.tobytes()

@@ -177,3 +177,51 @@ def test_animate_writes_a_gif(coarse_result, tmp_path, monkeypatch):
     monkeypatch.setattr(shutil, "which", lambda name: None)
     with pytest.raises(RuntimeError, match="ffmpeg"):
         chute.plot.animate(coarse_result, tmp_path / "flow.mp4")
+
+
+def fill_colours(ax):
+    """The face colours (RGB) of an axes' filled polygons, in drawing order."""
+    from matplotlib.colors import to_rgb
+
+    return [to_rgb(p.get_facecolor()) for p in ax.patches]
+
+
+def test_fig8_final_panel_draws_the_isochron_layers(stratified_result, tmp_path):
+    """The final panel: one fill per layer, bed upwards in release order, each between isochron k-1
+    and k; the tracer columns only on request."""
+    from matplotlib.colors import to_rgb
+
+    r = stratified_result
+    fig = chute.plot.panels(r, times=[9.0])
+    ax = fig.axes[0]
+    expected = [to_rgb(chute.plot.MASS)] + [to_rgb(c) for c in ("blue", "green", "yellow", "red")]
+    assert fill_colours(ax)[:5] == expected
+    # the layer between isochrons 0 and 1: its polygon's upper edge is isochron 1 (bed view)
+    shown = r.x >= 1.0 - (r.x[1] - r.x[0]) / 2
+    blue = ax.patches[1].get_xy()
+    n = int(shown.sum())
+    np.testing.assert_allclose(blue[:n, 1], r.isochrons[0, shown])
+    np.testing.assert_allclose(blue[n:2 * n, 1], r.isochrons[1, shown][::-1])
+    # at the wall every layer has thickness: red on top, grey on the bed
+    assert all(np.diff(r.isochrons[:, -1]) > 0) and r.isochrons[0, -1] > 0
+    path = tmp_path / "fig8.png"
+    fig.savefig(path, dpi=80)
+    image = imread(path)[..., :3]
+    blue_pixels = ((image[..., 2] > 0.8) & (image[..., 0] < 0.2) & (image[..., 1] < 0.2)).sum()
+    assert blue_pixels > 100
+    tracers = chute.plot.panels(r, times=[9.0], strata="tracers").axes[0]
+    assert fill_colours(tracers)[:5] == expected
+    np.testing.assert_allclose(tracers.patches[0].get_xy()[n:2 * n, 1], r.strata[-1, 0, shown][::-1])
+    with pytest.raises(ValueError, match="strata must be one of isochrons, tracers"):
+        chute.plot.panels(r, times=[9.0], strata="columns")
+
+
+def test_fig8_earlier_panels_show_the_layers_taken_by_then(stratified_result):
+    """At 4 s the first isochron (about 2 s on this grid) is taken: a grey layer on the bed and above
+    it the release being deposited."""
+    r = stratified_result
+    k = r.snapshot(4.0)
+    done = int((r.isochron_time <= r.time[k]).sum())
+    assert 1 <= done < 5
+    ax = chute.plot.panels(r, times=[4.0]).axes[0]
+    assert len(ax.patches) == done + 1

@@ -131,6 +131,8 @@ def test_python_checkpoint_and_resume_are_bitwise(tmp_path):
     resumed = chute.resume(checkpoint)
     same_result(whole, resumed)
     assert resumed.strata.tobytes() == whole.strata.tobytes()
+    assert resumed.isochrons.tobytes() == whole.isochrons.tobytes()
+    assert resumed.isochron_time.tobytes() == whole.isochron_time.tobytes()
     assert resumed.provenance["restarts"] == 1
     whole.save(tmp_path / "whole.h5")
     with pytest.raises(chute.OutputError, match="holds no state to continue from"):
