@@ -93,8 +93,9 @@ TEST(Restart, InMemoryIsBitwiseTheUninterruptedRun) {
   for (const Scenario& s : {paper_case(), stratified_case(), dam_break_case()}) {
     const Result whole = simulate(s);
     ASSERT_TRUE(whole.complete) << whole.message;
-    if (!s.inflow.materials.empty())  // the first isochron is taken mid-run, so stops fall on both sides
+    if (!s.inflow.materials.empty()) {  // the first isochron is taken mid-run, so stops fall on both sides
       EXPECT_LT(whole.isochron_time.front(), 0.75 * s.output.t_end);
+    }
     for (const long long stop : {1LL, whole.steps / 7, whole.steps / 2, whole.steps - 1}) {
       SCOPED_TRACE("stopped after step " + std::to_string(stop) + " of " + std::to_string(whole.steps));
       const Result again = resumed(s, stopped_run(s, stop));
