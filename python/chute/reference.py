@@ -8,18 +8,21 @@ for avalanches by Tai et al. (2002) and Pudasaini & Kroener (2008, sec. II) for
     dh/dt + d(hu)/dx = 0,
     d(hu)/dt + d(hu^2)/dx + K d(g cos(zeta) h^2 / 2)/dx = h (g sin(zeta) - g cos(zeta) tan(delta) sgn u)
 
-(paper eq. 1; K active where the flow extends, passive otherwise; docs/physics.md). The steps, in the
+(paper eq. 1; K active where the flow extends, passive otherwise, ``physics.k_switch``;
+docs/physics.md). Every depth threshold is a fraction of the depth scale H (``depth_scale``). The steps, in the
 order of ``CentralScheme::step``:
 
 1. ghost cells (three per end): a wall mirrors the state's deviation from a balanced linear profile
    (h about it, m odd), outflow copies the last cell;
-2. predictor: limited differences w'_j = L(w_j - w_j-1, w_j+1 - w_j) and the half-step values
-   w_j^{n+1/2} = w_j - (lambda/2) A(w_j) w'_j + (dt/2) s, A = [[0, 1], [beta h - u^2, 2u]], Coulomb
-   friction as a projection; the static hold of every interface between two cells at rest;
+2. predictor: limited differences w'_j = L(w_j - w_j-1, w_j+1 - w_j) (zero next to a dry cell) and
+   the half-step values w_j^{n+1/2} = w_j - (lambda/2) A(w_j) w'_j + (dt/2) s,
+   A = [[0, 1], [beta h - u^2, 2u]], Coulomb friction as a projection; the static hold of every
+   interface whose two cells friction brings to rest within the step;
 3. staggered corrector on [x_j, x_j+1]: the average of the reconstruction minus the flux difference
    at the half step, the pressure with one K per control volume, gravity, friction over dt;
-4. projection back to the cell centres (depth in flux form through x_j+1/2, never against the flow
-   of both neighbours; momentum averaged);
+4. projection back to the cell centres (limited differences zero next to a dry staggered cell; depth
+   in flux form through x_j+1/2, never against the flow of both neighbours; momentum averaged, the
+   new velocity kept inside the invariant domain of the old state's Riemann invariants);
    positivity repair of the staggered and of the final depths by scaling outgoing fluxes;
 5. the CFL step dt = C dx / max(|u| + sqrt(K_max g cos(zeta) h)), the speed after a step taken with
    a single-precision square root as in the C++, landing exactly on each output time.
@@ -44,7 +47,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Physics", "LIMITERS", "NocReference", "run"]
+__all__ = ["Physics", "LIMITERS", "NocReference", "depth_scale", "run"]
 
 GHOSTS = 3  # the NOC stencil reaches three cells beyond an end (state.hpp)
 
@@ -83,6 +86,33 @@ def _friction(m_trial, impulse):
     return np.copysign(np.maximum(np.abs(m_trial) - impulse, 0.0), m_trial)
 
 
+def _max(a, b):
+    """std::max(a, b): a unless a < b (np.maximum returns b on a tie, e.g. of -0.0 and 0.0)."""
+    return np.where(a < b, b, a)
+
+
+def _min(a, b):
+    """std::min(a, b): a unless b < a."""
+    return np.where(b < a, b, a)
+
+
+def depth_scale(d: dict, initial_max: float = 0.0) -> float:
+    """m, the depth scale H (scenario.hpp, depth_scale): the deepest of the gate opening (upstream
+    inflow; the hydrograph's depths if given) and the initial depths, or ``initial_max``."""
+    h = initial_max
+    if d["boundary"]["upstream"] == "inflow":
+        rows = d["inflow"]["hydrograph"]
+        h = max(h, 0.0 if rows else d["inflow"]["depth"])
+        for row in rows:  # [time, depth, velocity]
+            h = max(h, row[1])
+    ini = d["initial"]
+    if ini["kind"] == "dam-break":
+        h = max(h, ini["depth_left"], ini["depth_right"])
+    if ini["kind"] == "block":
+        h = max(h, ini["depth"])
+    return h
+
+
 # --- point physics (savage_hutter.hpp) ---
 
 @dataclass(frozen=True)
@@ -92,12 +122,13 @@ class Physics:
     g_normal: float      # m/s^2, g cos(zeta)
     g_along: float       # m/s^2, g sin(zeta), 0 without net driving
     friction: float      # m/s^2, g cos(zeta) tan(delta), 0 without Coulomb friction
-    h_dry: float         # m
-    active_strain: float  # 1/s
+    h_dry: float         # m, numerics.dry_ratio x H
+    k_switch: str        # "monotone" or "sign" (physics.k_switch)
 
     @classmethod
-    def from_scenario(cls, d: dict) -> Physics:
-        """``d``: the scenario as nested dicts (Scenario.to_dict()); as SavageHutter::from."""
+    def from_scenario(cls, d: dict, scale: float) -> Physics:
+        """``d``: the scenario as nested dicts (Scenario.to_dict()), ``scale`` its depth scale H (m);
+        as SavageHutter::from."""
         ph, mat = d["physics"], d["material"]
         radians = lambda deg: deg * math.pi / 180.0  # noqa: E731
         zeta, g = radians(d["channel"]["slope"]), ph["gravity"]
@@ -117,8 +148,28 @@ class Physics:
             g_along = g * math.sin(zeta)
             if ph["friction"] == "coulomb":
                 friction = g * math.cos(zeta) * math.tan(radians(mat["bed_friction"]))
-        return cls(k_act, k_pass, g * math.cos(zeta), g_along, friction, d["numerics"]["dry_depth"],
-                   ph["active_strain_rate"])
+        return cls(k_act, k_pass, g * math.cos(zeta), g_along, friction, d["numerics"]["dry_ratio"] * scale,
+                   ph["k_switch"])
+
+    # the K rule (SavageHutter::rise, extends, extends_at_centre)
+    def rise(self, h_j, u_j, h_next, u_next):
+        """Velocity rise across [x_j, x_j+1]: u_j+1 - u_j between wet cells; at a dry front +1 where the
+        wet cell moves into the dry one, else -1; 0 between two dry cells."""
+        wet, wet_next = h_j > self.h_dry, h_next > self.h_dry
+        spreading = np.where(wet, np.where(u_j > 0.0, 1.0, -1.0), np.where(u_next < 0.0, 1.0, -1.0))
+        return np.where(wet & wet_next, u_next - u_j, np.where(wet | wet_next, spreading, 0.0))
+
+    def extends(self, d_left, d, d_right):
+        """K active in a control volume: "sign", d > 0; "monotone", also both neighbours' rises > 0."""
+        if self.k_switch == "monotone":
+            return (d > 0.0) & (d_left > 0.0) & (d_right > 0.0)
+        return d > 0.0
+
+    def extends_at_centre(self, d_left, d_right):
+        """The same at a centre: "monotone", rises on both sides; "sign", their sum > 0."""
+        if self.k_switch == "monotone":
+            return (d_left > 0.0) & (d_right > 0.0)
+        return d_left + d_right > 0.0
 
 
 class NocReference:
@@ -172,20 +223,27 @@ class NocReference:
     def predictor(self, h, m, u, dt, lam):
         sh, dx, L = self.sh, self.dx, self.slope
         c, left, right = slice(1, -1), slice(0, -2), slice(2, None)  # cells i, i-1, i+1
-        # held at rest when, for some K in [K_act, K_pass], |g sin - K g cos dh/dx| <= g cos tan(delta)
+        # the driving force per unit mass g sin - K g cos dh/dx over K in [K_act, K_pass] spans [lo, hi]
         act, pas = sh.k_active * sh.g_normal / dx, sh.k_passive * sh.g_normal / dx
         rise = h[right] - h[c]
-        lo = sh.g_along - np.maximum(act * rise, pas * rise)
-        hi = sh.g_along - np.minimum(act * rise, pas * rise)
+        lo = sh.g_along - _max(act * rise, pas * rise)
+        hi = sh.g_along - _min(act * rise, pas * rise)
+        # held when friction, against the least driving force of the range, brings both cells to rest
+        # within the step (stops); two dry cells at rest exchange nothing
+        least = np.where(lo > 0.0, lo, np.where(hi < 0.0, -hi, 0.0))
+        stoppable = (sh.friction - least) * dt  # m/s friction can take beyond it
+        stops = (np.abs(m[c]) <= stoppable * h[c]) & (np.abs(m[right]) <= stoppable * h[right])
         rest = (m[c] == 0.0) & (m[right] == 0.0)
         dry = (h[c] <= sh.h_dry) & (h[right] <= sh.h_dry)
-        self.held[c] = np.where(rest & (dry | ((lo <= sh.friction) & (hi >= -sh.friction))), 1.0, 0.0)
-        # limited differences of the cell averages
-        self.dh[c] = L(h[c] - h[left], h[right] - h[c])
-        self.dm[c] = L(m[c] - m[left], m[right] - m[c])
+        self.held[c] = np.where((rest & dry) | (stops & (stoppable >= 0.0)), 1.0, 0.0)
+        # limited differences of the cell averages; zero next to a dry cell (first order at a front)
+        wet = np.where((h[left] > sh.h_dry) & (h[right] > sh.h_dry), 1.0, 0.0)
+        self.dh[c] = wet * L(h[c] - h[left], h[right] - h[c])
+        self.dm[c] = wet * L(m[c] - m[left], m[right] - m[c])
         dh, dm = self.dh[c], self.dm[c]
-        # K from the central velocity difference: active where u_i+1 - u_i-1 > 2 eps dx
-        beta = np.where(u[right] - u[left] > 2.0 * sh.active_strain * dx, self.beta_active, self.beta_passive)
+        # K at the centre from the velocity rises on its two sides (extends_at_centre)
+        extends = sh.extends_at_centre(sh.rise(h[left], u[left], h[c], u[c]), sh.rise(h[c], u[c], h[right], u[right]))
+        beta = np.where(extends, self.beta_active, self.beta_passive)
         # w^{n+1/2} = w - (lambda/2) A(w) w' + (dt/2) s, friction over dt/2
         h_half = np.maximum(h[c] - 0.5 * lam * dm, 0.0)
         m_trial = m[c] - 0.5 * lam * ((beta * h[c] - u[c] * u[c]) * dh + 2.0 * u[c] * dm) + 0.5 * dt * sh.g_along * h[c]
@@ -221,7 +279,7 @@ class NocReference:
     def corrector(self, h, m, u, dt, lam):
         sh = self.sh
         k = slice(1, self.n + 2 * GHOSTS - 2)
-        k1 = slice(2, self.n + 2 * GHOSTS - 1)
+        km, k1, k2 = slice(0, self.n + 2 * GHOSTS - 3), slice(2, self.n + 2 * GHOSTS - 1), slice(3, self.n + 2 * GHOSTS)
         hs = self.staggered_depth(h, k)
         if np.any(hs < 0.0):
             self.hs[k] = hs
@@ -230,7 +288,10 @@ class NocReference:
         self.hs[k] = hs
         hp, up, flux, dm = self.hp, self.up, self.flux, self.dm
         hbar = 0.5 * (hp[k] + hp[k1])
-        beta = np.where(u[k1] - u[k] > sh.active_strain * self.dx, self.beta_active, self.beta_passive)
+        # one K per control volume from the rises across it and its two neighbours (Staggered::extends)
+        extends = sh.extends(sh.rise(h[km], u[km], h[k], u[k]), sh.rise(h[k], u[k], h[k1], u[k1]),
+                             sh.rise(h[k1], u[k1], h[k2], u[k2]))
+        beta = np.where(extends, self.beta_active, self.beta_passive)
         # average of the reconstruction - advective flux difference - K g cos hbar dh + gravity
         trial = (0.5 * (m[k] + m[k1]) + 0.125 * (dm[k] - dm[k1]) - (flux[k1] * up[k1] - flux[k] * up[k])
                  - lam * beta * hbar * (hp[k1] - hp[k]) + dt * sh.g_along * hbar)
@@ -261,12 +322,13 @@ class NocReference:
                 break
 
     # 4. back to the cell centres
-    def project(self, h, m, u):
+    def project(self, h, m, u, dt):
         sh, L, g, n = self.sh, self.slope, GHOSTS, self.n
         k, km, kp = slice(g - 1, g + n), slice(g - 2, g + n - 1), slice(g, g + n + 1)  # k, k-1, k+1
         hs, ms = self.hs, self.ms
-        self.dhs[k] = L(hs[k] - hs[km], hs[kp] - hs[k])
-        self.dms[k] = L(ms[k] - ms[km], ms[kp] - ms[k])
+        wet = np.where((hs[km] > sh.h_dry) & (hs[kp] > sh.h_dry), 1.0, 0.0)  # first order at a dry front
+        self.dhs[k] = wet * L(hs[k] - hs[km], hs[kp] - hs[k])
+        self.dms[k] = wet * L(ms[k] - ms[km], ms[kp] - ms[k])
         # mass through x_{k+1/2}: right half of staggered cell k, less what was there, plus what left
         # through the centre x_{k+1}
         through = 0.5 * hs[k] + 0.125 * self.dhs[k] - (0.5 * h[kp] - 0.125 * self.dh[kp]) + self.flux[kp]
@@ -284,13 +346,34 @@ class NocReference:
         h_new[i] = h[i] - (self.phi[i] - self.phi[im])
         if np.any(h_new[i] < 0.0):
             self.keep_depth_positive(h, h_new, g, g + n)
-        held = self.held
-        m_cell = np.where(held[im] * held[i] != 0.0, 0.0, 0.5 * (ms[im] + ms[i]) + 0.125 * (self.dms[im] - self.dms[i]))
-        m_new = np.zeros_like(m)
-        m_new[i] = np.where(h_new[i] > sh.h_dry, m_cell + 0.0, 0.0)  # + 0: no gate momentum
-        u[i] = m_new[i] / np.maximum(h_new[i], sh.h_dry)
-        # CFL speed |u| + sqrt(beta_max h), single-precision square root as in CentralScheme::commit
+        return self.commit(h, u, h_new, dt)
+
+    def commit(self, h, u, h_new, dt):
+        """The new momentum and velocity (CentralScheme::commit); returns (h_new, m_new, CFL speed)."""
+        sh, g, n, ms, dms, held = self.sh, GHOSTS, self.n, self.ms, self.dms, self.held
+        i, im = slice(g, g + n), slice(g - 1, g + n - 1)
         beta_max = max(sh.k_active, sh.k_passive) * sh.g_normal
+        # Riemann invariants u +/- 2 sqrt(beta_max h) of the old state on cells -2 .. n+1
+        s = slice(g - 2, g + n + 2)
+        upper, lower = np.zeros_like(h), np.zeros_like(h)
+        c2 = 2.0 * np.sqrt(beta_max * h[s])
+        upper[s], lower[s] = u[s] + c2, u[s] - c2
+        gain = dt * abs(sh.g_along)  # the most gravity can add in a step
+        # momentum: average of the staggered reconstruction, 0 between two held interfaces and on dry cells
+        m_cell = np.where(held[im] * held[i] != 0.0, 0.0, 0.5 * (ms[im] + ms[i]) + 0.125 * (dms[im] - dms[i]))
+        m_new = np.zeros_like(h)
+        m_new[i] = np.where(h_new[i] > sh.h_dry, m_cell + 0.0, 0.0)  # + 0: no gate momentum
+        # bounds over the stencil i-2 .. i+2 (std::max({...}): pairwise, left to right), plus gravity
+        at = lambda a, o: a[g + o:g + n + o]  # noqa: E731
+        hi = _max(_max(_max(_max(at(upper, -2), at(upper, -1)), at(upper, 0)), at(upper, 1)), at(upper, 2)) + gain
+        lo = _min(_min(_min(_min(at(lower, -2), at(lower, -1)), at(lower, 0)), at(lower, 1)), at(lower, 2)) - gain
+        # the new state inside u + 2c <= hi, u - 2c >= lo: the speed reduced, never reversed
+        c2 = 2.0 * np.sqrt(beta_max * h_new[i])
+        v = m_new[i] / _max(h_new[i], sh.h_dry)
+        bounded = np.where(v > 0.0, _min(v, _max(hi - c2, 0.0)), _max(v, _min(lo + c2, 0.0)))
+        m_new[i] = np.where(bounded == v, m_new[i], bounded * h_new[i])
+        u[i] = m_new[i] / _max(h_new[i], sh.h_dry)
+        # CFL speed |u| + sqrt(beta_max h), single-precision square root as in CentralScheme::commit
         c = np.sqrt((beta_max * h_new[i]).astype(np.float32)).astype(np.float64)
         return h_new, m_new, float(np.max(np.abs(u[i]) + c))
 
@@ -332,12 +415,13 @@ class NocReference:
             self.mirror_staggered(g - 1, -1, rise_up)
         if self.downstream == "wall":
             self.mirror_staggered(g + n - 1, +1, rise_down)
-        return self.project(h, m, u)
+        return self.project(h, m, u, dt)
 
 
 def initial_state(d: dict):
     """Padded h, m, u and dx from the scenario's ``initial`` table (simulation.hpp, initial_state)."""
-    n, ini, h_dry = d["numerics"]["cells"], d["initial"], d["numerics"]["dry_depth"]
+    n, ini = d["numerics"]["cells"], d["initial"]
+    h_dry = d["numerics"]["dry_ratio"] * depth_scale(d)
     dx = d["channel"]["length"] / n
     x = (np.arange(n) + 0.5) * dx
     h0 = np.zeros(n)
@@ -365,9 +449,10 @@ def run(scenario):
     d = scenario.to_dict()
     if d["inflow"]["materials"]:
         raise NotImplementedError("the reference has no material tracers")
-    sh = Physics.from_scenario(d)
     x, h, m, u, dx = initial_state(d)
     n, cfl, out = d["numerics"]["cells"], d["numerics"]["cfl"], d["output"]
+    # the run's depth scale includes the deepest initial cell (Simulation's constructor)
+    sh = Physics.from_scenario(d, depth_scale(d, float(np.max(h[GHOSTS:GHOSTS + n]))))
     scheme = NocReference(sh, n, dx, d["numerics"]["limiter"], d["boundary"]["upstream"], d["boundary"]["downstream"])
     times = list(out["times"])
     if not times or times[-1] < out["t_end"]:
