@@ -139,16 +139,18 @@ def _bed_friction(r: Results) -> Check:
 
 def _inlet(study: str, what: str) -> Callable[[Results], Check]:
     def check(r: Results) -> Check:
-        runs = r[study]
+        runs = r[study]  # in increasing inlet velocity or height
         first = next(iter(runs.values()))
         final = np.array([res.h[-1] for res in runs.values()])
         shape = float(np.max(np.abs(final - final[0])) / np.max(final[0]))
         impacts = [res.summary()["impact_time"] for res in runs.values()]
-        return Check(f"The inlet {what} changes when the deposit forms but not its final shape",
+        delivered = [1e3 * res.summary()["released"] for res in runs.values()]
+        return Check(f"A higher inlet {what} reaches the wall earlier; the final deposits have the same shape",
                      "sec. IV D, Fig. 7",
                      f"impact times {', '.join(f'{t:.2f}' for t in impacts)} s; final profiles differ by at most "
-                     f"{100 * shape:.1f} % of the largest depth (t = {first.time[-1]:g} s)",
-                     len(set(round(t, 3) for t in impacts)) == len(impacts) and shape < 0.1)
+                     f"{100 * shape:.1f} % of the largest depth (t = {first.time[-1]:g} s); delivered "
+                     f"{', '.join(f'{v:.2f}' for v in delivered)} l",
+                     all(a > b for a, b in zip(impacts, impacts[1:])) and shape < 0.1)
     return check
 
 
@@ -173,19 +175,27 @@ def _repose(r: Results) -> Check:
                  f"{angle:.1f} deg from the horizontal at t = {res.time[-1]:g} s", abs(angle - 33.0) < 3.0)
 
 
+def _supplied(s) -> np.ndarray:
+    """Series rows while the silo still supplies the heap: from 1.5 s (the heap has formed) until the
+    silo is empty or 6.5 s, whichever is first (the paper's Fig. 11 spans the supply)."""
+    empty = s["time"][np.argmax(s["released"] >= s["released"][-1] * (1 - 1e-9))]
+    return np.isfinite(s["shock"]) & (s["time"] >= 1.5) & (s["time"] <= min(6.5, empty))
+
+
 def _shock_concave(r: Results) -> Check:
     s = r["fig11"]["benchmark"].series
-    ok = np.isfinite(s["shock"]) & (s["time"] >= 1.5) & (s["time"] <= 6.5)
+    ok = _supplied(s)
     t, x = s["time"][ok], s["shock"][ok]
     curvature, speed, _ = np.polyfit(t, x, 2)
     return Check("The shock moves upslope as a concave (upward) function of time", "sec. V C, Fig. 11 top",
-                 f"shock(t) = {_:.3f} {speed:+.3f} t {curvature:+.4f} t^2 m on [1.5, 6.5] s",
+                 f"shock(t) = {_:.3f} {speed:+.3f} t {curvature:+.4f} t^2 m on [{t[0]:.1f}, {t[-1]:.2f}] s "
+                 "(while the silo supplies the heap)",
                  bool(np.all(np.diff(x) <= 1e-9)) and x[-1] < x[0] and curvature > 0)
 
 
 def _u_max(r: Results) -> Check:
     s = r["fig11"]["benchmark"].series
-    ok = np.isfinite(s["shock"]) & (s["time"] >= 1.5) & (s["time"] <= 6.5)
+    ok = _supplied(s)
     shock, u = s["shock"][ok], s["u_max"][ok]
     fit = np.polyfit(shock, u, 1)[0]
     return Check("u_max decreases as the shock travels upslope", "sec. V C, Fig. 11 bottom",

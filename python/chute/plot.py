@@ -364,7 +364,7 @@ def shock_position(result: Result, *, ax=None):
 def u_max_vs_distance(result: Result, *, whole: bool = False, ax=None):
     """Maximum velocity u_max (m/s) against its position x_u_max (m from the inlet), Fig. 11 bottom.
 
-    By default only the samples from impact (the first with h_wall above output.front_depth) until
+    By default only the samples from impact (the first with h_wall above the front depth) until
     the silo gate has closed (released stops growing): the velocity just in front of the shock as the
     shock travels upslope, the paper's range. whole: every sample. KeyError if a column is missing.
     Returns the Figure.
@@ -373,7 +373,7 @@ def u_max_vs_distance(result: Result, *, whole: bool = False, ax=None):
                                          "u_max_vs_distance")
     keep = np.ones(t.size, bool)
     if not whole and t.size:
-        hit = np.flatnonzero(h_wall > result.scenario.get("output.front_depth"))
+        hit = np.flatnonzero(h_wall > result.scenario.front_depth)
         t_hit = t[hit[0]] if hit.size else np.inf
         t_closed = t[np.argmax(released >= released.max())] if released.max() > 0 else np.inf
         keep = (t >= t_hit) & (t <= t_closed)

@@ -98,7 +98,8 @@ def _min(a, b):
 
 def depth_scale(d: dict, initial_max: float = 0.0) -> float:
     """m, the depth scale H (scenario.hpp, depth_scale): the deepest of the gate opening (upstream
-    inflow; the hydrograph's depths if given) and the initial depths, or ``initial_max``."""
+    inflow; the hydrograph's depths if given) and the initial depths, or ``initial_max``; the channel's
+    length for a channel that holds and receives nothing."""
     h = initial_max
     if d["boundary"]["upstream"] == "inflow":
         rows = d["inflow"]["hydrograph"]
@@ -110,7 +111,7 @@ def depth_scale(d: dict, initial_max: float = 0.0) -> float:
         h = max(h, ini["depth_left"], ini["depth_right"])
     if ini["kind"] == "block":
         h = max(h, ini["depth"])
-    return h
+    return h if h > 0.0 else d["channel"]["length"]
 
 
 # --- point physics (savage_hutter.hpp) ---

@@ -137,6 +137,19 @@ class Scenario:
 
     __getitem__ = get
 
+    @property
+    def depth_scale(self) -> float:
+        """m, the depth scale H: the deepest of the gate opening and the initial depths. Every depth
+        threshold is a fraction of it (numerics.dry_ratio, output.front_ratio), every speed threshold
+        a fraction of sqrt(g H) (output.rest_froude). A run from initial arrays also counts their
+        deepest cell."""
+        return _core.depth_scale(self.toml)
+
+    @property
+    def front_depth(self) -> float:
+        """m, output.front_ratio x depth_scale: a cell deeper than this is reached by the flow."""
+        return self.get("output.front_ratio") * self.depth_scale
+
     def to_dict(self) -> dict[str, dict[str, Any]]:
         """The scenario as nested dicts, ``{"channel": {"slope": 50.0, ...}, ...}``."""
         return copy.deepcopy(self._data)

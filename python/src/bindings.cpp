@@ -215,6 +215,9 @@ PYBIND11_MODULE(_core, m) {
       "Validate TOML text with `key=value` overrides (as chute_sim --set);\n"
       "return the normalized TOML with every value.");
   m.def("scenario_keys", [] { return chute::scenario_keys(); }, "All scenario keys, dotted, in file order.");
+  m.def(
+      "depth_scale", [](const std::string& text) { return chute::depth_scale(chute::parse_scenario(text)); },
+      py::arg("text"), "The scenario's depth scale H (m): every depth threshold is a fraction of it.");
   m.def("limiter_names", [] {
     const auto names = chute::limiter_names();
     return std::vector<std::string>(names.begin(), names.end());

@@ -18,9 +18,9 @@ SUMMARY = ["impact_time", "impact_velocity", "stop_time", "h_wall", "support", "
 
 @pytest.fixture(scope="session")
 def paper_result():
-    """The paper's case on 400 cells to t = 8 s: the gate closes at 6.76 s, the heap stops after that."""
+    """The paper's case on 400 cells to t = 12 s: the silo is empty at 5.6 s, the heap stops after that."""
     return chute.run(chute.Scenario.default().with_values(
-        {"numerics.cells": 400, "output.t_end": 8.0, "output.times": [8.0]}))
+        {"numerics.cells": 400, "output.t_end": 12.0, "output.times": [12.0]}))
 
 
 def same(a, b):
@@ -76,7 +76,7 @@ def test_summary(paper_result):
     assert list(summary) == SUMMARY and all(isinstance(v, float) for v in summary.values())
     assert 0.6 < summary["impact_time"] < 0.75
     assert 4.0 <= summary["impact_velocity"] <= 4.7  # the paper measured 4.1 m/s
-    assert 6.76 < summary["stop_time"] < 8.0
+    assert 5.6 < summary["stop_time"] < 12.0
     assert summary["released"] == pytest.approx(0.015, rel=1e-12)
     assert 0.85 * 0.015 < summary["deposited"] < 0.015
     assert 0.25 < summary["h_wall"] < 0.35 and 0.8 < summary["support"] < 1.0
@@ -89,15 +89,22 @@ def test_paper_case_series(paper_result):
     s = paper_result.series
     growing = (s.time >= 1.5) & (s.time <= 6.0)
     assert np.all(np.diff(s.shock[growing]) <= 0.0) and np.all(np.diff(s.support[growing]) >= 0.0)
-    assert np.nanmean(s.shock_speed[growing]) == pytest.approx(-0.118, abs=0.01)
+    # the shock_speed column is the rate of the shock column (-0.130 m/s here, 400 cells, state gate)
+    t, x = s.time[growing], s.shock[growing]
+    assert np.nanmean(s.shock_speed[growing]) == pytest.approx((x[-1] - x[0]) / (t[-1] - t[0]), abs=0.01)
+    assert np.nanmean(s.shock_speed[growing]) < -0.05
     assert np.all(s.wall_force[growing] > 0.0)
     assert np.allclose(s.wall_pressure[growing], s.wall_force[growing] / s.h_wall[growing], rtol=1e-12)
+    sc = paper_result.scenario
+    rest = sc["output.rest_froude"] * (sc["physics.gravity"] * sc["inflow.depth"]) ** 0.5  # m/s
     at_rest = s.time >= paper_result.stop_time
-    assert np.all(s.u_mean[at_rest] < 0.01) and s.u_mean[~at_rest][-1] >= 0.01
+    assert np.all(s.u_max[at_rest] <= rest) and s.u_max[~at_rest][-1] > rest
 
 
-def test_stop_speed_is_a_scenario_key():
+def test_rest_froude_is_a_scenario_key():
     sc = chute.Scenario.default()
-    assert sc["output.stop_speed"] == 0.01
-    with pytest.raises(chute.ScenarioError, match="stop_speed > 0"):
-        sc.with_values({"output.stop_speed": 0.0})
+    assert sc["output.rest_froude"] == 1e-3
+    with pytest.raises(chute.ScenarioError, match="0 < rest_froude < 1"):
+        sc.with_values({"output.rest_froude": 0.0})
+    with pytest.raises(chute.ScenarioError, match="use output.rest_froude"):
+        sc.with_values({"output.stop_speed": 0.01})

@@ -1,22 +1,28 @@
 """The paper's claims (Pudasaini & Kroener 2008, secs. IV-V), each checked on coarse grids.
 
-Three claims disagree with this model; they are strict xfails whose reasons are documented in
-docs/physics.md ("The paper's claims, checked by chute paper"), so that a change that makes them
-agree is noticed.
+The claims that disagree with this model on the coarse grid are strict xfails whose measured reasons
+are documented in docs/physics.md ("The paper's claims, checked by chute paper"), so that a change
+that makes them agree is noticed.
 """
 
 import json
 
 import pytest
 
+import chute
 from chute import paper
+from chute.studies import STUDIES
 
 DISAGREE = {
-    "_slope_15": "model: at 15 deg the silo's 15 l reach the 2 m wall at 4.3 s (docs/physics.md)",
-    "_inlet": "model: faster inflow builds a slightly taller, shorter heap, h_wall +8 % from 0.25 to 0.75 m/s",
+    "_limiters": "coarse grid: on 400 cells superbee's front (dh/dx 9.1) is no steeper than woodward's (9.2); "
+                 "on the benchmark grid the order holds (test_limiter_order_on_the_benchmark_grid)",
+    "_bed_friction": "model: delta = 10..25 deg changes the final wall depth by 10.8 %, past the 10 % the "
+                     "check allows, against 35-36 % for phi = 30..45 deg (400 cells; flux, state and reservoir "
+                     "gates alike)",
+    "_inlet": "model: a faster or thicker supply builds a taller, shorter heap: the final profiles differ by "
+              "12.6-17.0 % of the largest depth (400 cells; flux, state and reservoir gates alike); the "
+              "impact order holds",
 }
-
-
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
     out = tmp_path_factory.mktemp("paper")
@@ -47,3 +53,11 @@ def test_summary_files(report):
     assert text.count("| PASS |") + text.count("| FAIL |") == len(checks)
     for name in ("fig03", "fig04", "fig08", "fig10", "fig11"):
         assert (out / f"{name}.png").stat().st_size > 10_000
+
+
+def test_limiter_order_on_the_benchmark_grid():
+    """Fig. 3 on 2000 cells (to the panel at 2.593 s): superbee's front steepest, minmod's least."""
+    runs = {name: chute.run(sc.with_values({"output.t_end": 2.6, "output.times": [2.593]}))
+            for name, sc in STUDIES["fig03"].scenarios().items()}
+    check = paper.check_claims({"fig03": runs})[0]
+    assert check.passed, check.measured

@@ -73,7 +73,7 @@ def check_run(r):
     for name in ("h", "u"):
         assert np.isfinite(getattr(r, name)).all(), name
     assert (r.h >= 0).all(), r.h.min()
-    dry = r.h <= sc["numerics.dry_depth"]
+    dry = r.h <= sc["numerics.dry_ratio"] * sc.depth_scale
     assert (r.u[dry] == 0).all(), "u must be 0 in dry cells"
     s = r.series
     for name in ("time", "volume", "released", "outflow"):
@@ -125,10 +125,11 @@ def test_chute_sim_gives_the_same_datasets_for_any_thread_count(sc, tmp_path_fac
     np.testing.assert_array_equal(one.h, chute.run(sc).h)
 
 
-# Found by the test above (random examples): superbee at a small Courant number drives a thin layer at
+# Found by the test above (random examples): superbee at a small Courant number drove a thin layer at
 # the rear of a sliding block (K = 0.5, no net driving force) to u_max = 22 m/s by t = 0.06 s and
-# 5e9 m/s at t = 0.34 s, where the time step collapses. minmod, woodward and vanleer, and superbee at
-# cfl = 0.45, complete it with u_max below 2.4 m/s.
+# 5e9 m/s at t = 0.34 s, where the time step collapsed. The invariant-domain bound at the fronts
+# (central_scheme.hpp, commit; docs/physics.md "Fronts") keeps every cell within the characteristics
+# of its neighbours: every limiter now completes it without a speed beyond the block's.
 COLLAPSE = {"channel.length": 1.0, "channel.slope": 0.0, "material.internal_friction": 15.0,
             "material.bed_friction": 0.0, "physics.earth_pressure": 0.5, "physics.net_driving": False,
             "numerics.cells": 155, "numerics.limiter": "superbee", "numerics.cfl": 0.1, "output.t_end": 0.5,
@@ -137,13 +138,11 @@ COLLAPSE = {"channel.length": 1.0, "channel.slope": 0.0, "material.internal_fric
             "initial.velocity": 0.5263081706712964}
 
 
-@pytest.mark.xfail(strict=True, reason="superbee at cfl = 0.1: the time step collapses at t = 0.34 s (scheme bug)")
-def test_superbee_small_cfl_sliding_block_completes():
-    check_run(chute.run(chute.Scenario.default().with_values(COLLAPSE)))
-
-
-@pytest.mark.parametrize("limiter", ["minmod", "woodward", "vanleer"])
-def test_other_limiters_complete_the_sliding_block(limiter):
-    r = chute.run(chute.Scenario.default().with_values({**COLLAPSE, "numerics.limiter": limiter}))
+@pytest.mark.parametrize("limiter", ["minmod", "woodward", "superbee", "vanleer"])
+@pytest.mark.parametrize("cfl", [0.1, 0.45])
+def test_every_limiter_completes_the_sliding_block(limiter, cfl):
+    r = chute.run(chute.Scenario.default().with_values({**COLLAPSE, "numerics.limiter": limiter, "numerics.cfl": cfl}))
     check_run(r)
-    assert r.series["u_max"].max() < 3.0
+    # the block's own speed plus 2 sqrt(g K h) of its depth bounds every speed (Ritter's front)
+    bound = 0.5263081706712964 + 2 * (9.81 * 0.5 * 0.09998258780519778) ** 0.5
+    assert r.series["u_max"].max() < bound

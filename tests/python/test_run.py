@@ -41,8 +41,11 @@ def test_mass_balance_and_positivity(coarse_result):
     s = coarse_result.series
     # every row: what is in the channel plus what left equals what the gate released
     assert np.all(np.abs(s.volume + s.outflow - s.released) <= 1e-12 * s.released)
-    # the gate delivers h_s u_s per unit width: 0.06 m x 0.37 m/s x 0.1 m x 3 s
-    assert s.released[-1] == pytest.approx(0.06 * 0.37 * 0.1 * 3.0, rel=1e-9)
+    # the state gate lets the fast stream draw more than h_s u_s (0.06 m x 0.37 m/s x 0.1 m x 3 s),
+    # and at most the silo's 15 l; the flux gate delivers exactly h_s u_s
+    assert 0.06 * 0.37 * 0.1 * 3.0 < s.released[-1] < 0.015
+    flux = chute.run(coarse_result.scenario.with_values({"inflow.model": "flux"}))
+    assert flux.series.released[-1] == pytest.approx(0.06 * 0.37 * 0.1 * 3.0, rel=1e-9)
     assert np.all(coarse_result.h >= 0.0) and np.all(np.isfinite(coarse_result.u))
     assert np.all(s.outflow == 0.0)  # a wall at the downstream end
 

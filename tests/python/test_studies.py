@@ -30,7 +30,7 @@ PAPER = {
 
 def test_registry_covers_every_figure():
     assert list(st.STUDIES) == ["fig03", "fig04", "fig05", "fig06_phi", "fig06_delta", "fig07_velocity",
-                                "fig07_height", "fig08", "fig09", "fig10", "fig11"]
+                                "fig07_height", "fig08", "fig09", "fig10", "fig11", "inflow_models"]
     figures = {s.figure_name.split()[1] for s in st.STUDIES.values()}
     assert figures == {str(k) for k in range(3, 12)}
 

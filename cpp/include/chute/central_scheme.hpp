@@ -346,7 +346,8 @@ class CentralScheme {
 
   /// Replaces the mass flux through an end by its exact value: zero for a wall, the gate's delivery
   /// q dt for a flux gate, the scheme's own for outflow and for a state gate, the latter capped at
-  /// what the silo still holds (mass and momentum flux scaled alike in the step that empties it). The gate's momentum flux q u_s + beta h^2/2
+  /// what the silo still holds (mass and momentum flux scaled alike in the step that empties it) and
+  /// never negative. The gate's momentum flux q u_s + beta h^2/2
   /// replaces the scheme's, with h the larger of the opening h_s and the depth against the gate:
   /// when the flow backs up above the opening, the silo's front plate takes its pressure like a wall.
   /// Returns the gate's momentum correction for the first cell (0 for the other ends).
@@ -356,6 +357,7 @@ class CentralScheme {
       case End::Type::outflow: return 0.0;
       case End::Type::gate_state: {
         const double volume = phi_[k] * w.dx;  // m^2 per width, the scheme's own flux through the gate
+        if (volume < 0.0) phi_[k] = 0.0;  // the silo takes nothing back (its state still presses on the flow)
         if (!(volume > end.remaining)) return 0.0;
         const double share = end.remaining / volume;
         phi_[k] *= share;

@@ -22,7 +22,6 @@ struct Gauge {
   double density = 1500.0;    // kg/m^3, bulk density, scales the wall force
   double beta = 0.0;          // m/s^2, passive beta = K_pass g cos(zeta): pressure at the wall, Froude number
   bool wall = true;           // the downstream end is a wall (else wall_force, wall_pressure are NaN)
-  double dry_depth = 0.0;     // m, a cell deeper than this is wet (u_max_wet)
 };
 
 /// Speeds within this fraction of u_max count as the maximum: in a uniform stream the position of
@@ -51,8 +50,6 @@ struct Diagnostics {
   double x_u_max = 0.0;
   // m/s, mean speed sum(h |u|) / sum(h) over all cells (0 when empty)
   double u_mean = 0.0;
-  // m/s, largest |u| over every wet cell (h > dry_depth), films included: the rest criterion
-  double u_max_wet = 0.0;
   // m, depth of the last cell, next to the downstream end
   double h_wall = 0.0;
   // m, downstream edge (j + 1) dx of the downstream-most deep cell (0 if none)
@@ -61,7 +58,9 @@ struct Diagnostics {
   double shock = undefined;
   // m, when a jump exists: the interface (j + 1) dx of the largest rise h_{j+1} - h_j over j >= j*
   double shock_depth = undefined;
-  // m, length - shock: the deposit's extent from the downstream end (paper sec. IV B), NaN without a jump
+  // m, length - shock: the deposit's extent from the downstream end (paper sec. IV B). Without a jump,
+  // a heap against the wall whose deep cells are all subcritical back to a shallow toe (a deposit at
+  // rest) has the support length - toe; else NaN
   double support = undefined;
   // m^3, at rest: deep cells with u == 0 exactly (the scheme holds resting cells at exactly 0)
   double deposited = 0.0;
@@ -79,7 +78,6 @@ inline Diagnostics diagnose(const State& w, const Gauge& g) {
   int last_deep = -1;
   for (int j = 0; j < w.cells; ++j) {
     area += h[j], momentum += h[j] * std::abs(u[j]);
-    if (h[j] > g.dry_depth) d.u_max_wet = std::max(d.u_max_wet, std::abs(u[j]));
     if (!(h[j] > g.front_depth)) continue;
     last_deep = j;
     d.u_max = std::max(d.u_max, std::abs(u[j]));
@@ -94,6 +92,13 @@ inline Diagnostics diagnose(const State& w, const Gauge& g) {
   if (g.wall) {
     d.wall_pressure = g.density * (0.5 * g.beta * h[last] + u[last] * u[last]);
     d.wall_force = d.wall_pressure * h[last];
+  }
+  // a heap against the wall with no stream onto it (at rest, or only creeping): its support is the
+  // subcritical deep run from the wall to its toe, provided the toe ends on shallow cells
+  if (g.wall && h[last] > g.front_depth) {
+    int toe = last;
+    while (toe > 0 && h[toe - 1] > g.front_depth && u[toe - 1] * u[toe - 1] < g.beta * h[toe - 1]) --toe;
+    if (toe > 0 && !(h[toe - 1] > g.front_depth)) d.support = w.cells * w.dx - toe * w.dx;
   }
   int top = -1;
   for (int j = 0; j <= last_deep && d.u_max > 0.0; ++j)

@@ -133,7 +133,7 @@ struct Scenario {
 /// the initial depths, or `initial_max` (the deepest cell of an initial state given as arrays). Every
 /// depth threshold is a fraction of H and every speed threshold a fraction of sqrt(g H), so that a
 /// scenario scaled by Froude similarity (lengths x L, times and velocities x sqrt(L)) scales exactly.
-/// H = 0 for a channel that holds nothing and receives nothing.
+/// A channel that holds nothing and receives nothing takes its length (so that thresholds stay > 0).
 inline double depth_scale(const Scenario& s, double initial_max = 0.0) {
   double h = initial_max;
   if (s.boundary.upstream == BoundaryKind::inflow) {
@@ -142,7 +142,7 @@ inline double depth_scale(const Scenario& s, double initial_max = 0.0) {
   }
   if (s.initial.kind == InitialKind::dam_break) h = std::max({h, s.initial.depth_left, s.initial.depth_right});
   if (s.initial.kind == InitialKind::block) h = std::max(h, s.initial.depth);
-  return h;
+  return h > 0.0 ? h : s.channel.length;
 }
 
 /// The paper's panel times up to t_end: panel 2 at 1.00 s, one panel every 0.2655 s (Figs. 3, 9);

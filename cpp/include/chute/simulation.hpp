@@ -142,7 +142,7 @@ class Simulation {
       : scenario_(s), scale_(scale), physics_(SavageHutter::from(s, scale)), state_(std::move(initial)),
         gate_(s.inflow, s.channel.width, physics_.g_normal),
         gauge_{s.channel.width, s.output.front_ratio * scale, s.material.density, physics_.k_passive * physics_.g_normal,
-               s.boundary.downstream == BoundaryKind::wall, physics_.h_dry},
+               s.boundary.downstream == BoundaryKind::wall},
         tracers_(release_volumes(s), s.numerics.cells),
         isochrons_(release_volumes(s), s.numerics.cells, gauge_.front_depth, gauge_.beta),
         initial_volume_(diagnose(state_, gauge_).volume) {}
@@ -357,7 +357,7 @@ struct Recorder {
     const Diagnostics& d = s.diagnostics;
     r.time.push_back(s.time), r.released.push_back(s.released), r.outflow.push_back(s.outflow);
     r.volume.push_back(d.volume), r.u_max.push_back(d.u_max), r.x_u_max.push_back(d.x_u_max);
-    r.u_mean.push_back(d.u_mean), r.u_max_wet.push_back(d.u_max_wet), r.h_wall.push_back(d.h_wall), r.front.push_back(d.front);
+    r.u_mean.push_back(d.u_mean), r.h_wall.push_back(d.h_wall), r.front.push_back(d.front);
     r.shock.push_back(d.shock), r.shock_depth.push_back(d.shock_depth);
     r.support.push_back(d.support), r.deposited.push_back(d.deposited);
     r.wall_force.push_back(d.wall_force), r.wall_pressure.push_back(d.wall_pressure);

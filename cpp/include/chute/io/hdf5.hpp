@@ -164,7 +164,6 @@ inline const std::vector<Column>& series_columns() {
       {"h_wall", &Series::h_wall, "m", "depth in the cell next to the downstream end"},
       {"front", &Series::front, "m", "downslope-most point deeper than front_ratio H (0 when dry)"},
       {"u_mean", &Series::u_mean, "m s-1", "mean speed, sum(h |u|) / sum(h)"},
-      {"u_max_wet", &Series::u_max_wet, "m s-1", "largest speed over every wet cell, films included"},
       {"shock", &Series::shock, "m", "granular jump position, x_u_max upstream of the jump (NaN: no jump)"},
       {"shock_depth", &Series::shock_depth, "m", "steepest depth rise downstream of x_u_max (NaN: no jump)"},
       {"shock_speed", &Series::shock_speed, "m s-1", "time derivative of shock (NaN where undefined)"},
