@@ -191,7 +191,11 @@ class Result:
 def load(path: str | os.PathLike) -> Result:
     """Read a result file written by ``chute_sim run`` or :meth:`Result.save`; raises OutputError for
     anything else (missing, truncated, damaged, foreign, or holding a scenario this version cannot read)."""
-    data = _core.load(path)
+    try:
+        data = _core.load(path)
+    except UnicodeDecodeError:  # a damaged byte in a text attribute or name
+        raise _core.OutputError(f"cannot read '{os.fspath(path)}': a text in it is not valid UTF-8; "
+                                "the file is damaged") from None
     try:
         scenario = Scenario.from_text(data["scenario"], os.fspath(path))
     except ScenarioError as e:

@@ -91,6 +91,18 @@ def test_changed_bytes_never_crash(valid, tmp_path, changes):
     load_or_refuse(path)
 
 
+def test_a_text_that_is_not_utf8_is_refused(valid, tmp_path):
+    """Found by the test above: a damaged byte in the scenario text is an OutputError, not a
+    UnicodeDecodeError."""
+    data = bytearray(valid.read_bytes())
+    at = data.find(b"[channel]")
+    assert at > 0
+    data[at + 1] = 0x80  # not valid UTF-8
+    path = tmp_path / "not_utf8.h5"
+    path.write_bytes(bytes(data))
+    assert "not valid UTF-8" in refused(path)
+
+
 @FUZZ
 @given(st.binary(max_size=4096), st.booleans())
 def test_random_bytes_are_refused(tmp_path, data, signed):
