@@ -132,7 +132,6 @@ class CentralScheme {
     double* __restrict flux = flux_.data();
     const double beta_act = beta_active_, beta_pass = beta_passive_;
     const double gravity = 0.5 * dt * sh_.g_along, friction = 0.5 * dt * sh_.friction, h_dry = sh_.h_dry;
-
     double* __restrict held = held_.data();
     const double act = sh_.k_active * sh_.g_normal / w.dx, pass = sh_.k_passive * sh_.g_normal / w.dx;
     const double along = sh_.g_along, bound = sh_.friction;
@@ -156,9 +155,8 @@ class CentralScheme {
       const double wet = (h[i - 1] > h_dry) & (h[i + 1] > h_dry) ? 1.0 : 0.0;
       dh[i] = wet * Limiter::slope(h[i] - h[i - 1], h[i + 1] - h[i]);
       dm[i] = wet * Limiter::slope(m[i] - m[i - 1], m[i + 1] - m[i]);
-      const double beta =
-          sh_.extends_at_centre(sh_.rise(h[i - 1], u[i - 1], h[i], u[i]), sh_.rise(h[i], u[i], h[i + 1], u[i + 1])) ? beta_act
-                                                                                                                  : beta_pass;
+      const bool extends = sh_.extends_at_centre(sh_.rise(h[i - 1], u[i - 1], h[i], u[i]), sh_.rise(h[i], u[i], h[i + 1], u[i + 1]));
+      const double beta = extends ? beta_act : beta_pass;
       const double h_half = std::max(h[i] - 0.5 * lambda * dm[i], 0.0);
       const double m_trial =
           m[i] - 0.5 * lambda * ((beta * h[i] - u[i] * u[i]) * dh[i] + 2.0 * u[i] * dm[i]) + gravity * h[i];

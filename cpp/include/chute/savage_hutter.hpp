@@ -82,14 +82,14 @@ struct SavageHutter {
 
   /// Whether the control volume [x_j, x_j+1] extends (K active) or compresses, is uniform or at rest
   /// (K passive), from the velocity rises across it, d = u_j+1 - u_j, and across its two
-  /// neighbours, d_left = u_j - u_j-1 and d_right = u_j+2 - u_j+1 (each as `rise` says) (Savage & Hutter 1989: K_act where
-  /// du/dx > 0). `sign`: d > 0. `monotone`: the velocity rises across the control volume and across
+  /// neighbours, d_left = u_j - u_j-1 and d_right = u_j+2 - u_j+1, each as `rise` says (Savage &
+  /// Hutter 1989: K_act where du/dx > 0). `sign`: d > 0. `monotone`: the velocity rises across the control volume and across
   /// both neighbours, an extension resolved over three cells; a rise next to a fall, the grid-scale
   /// velocity noise of a settling heap, is not extension. No threshold: the rule is scale-free and
   /// extension at any strain rate stays active (docs/physics.md, "Which K").
   bool extends(double d_left, double d, double d_right) const {
-    const bool monotone = k_switch == KSwitch::monotone;
-    return (d > 0.0) & (!monotone | ((d_left > 0.0) & (d_right > 0.0)));
+    const bool resolved = (d_left > 0.0) & (d_right > 0.0), plain = k_switch == KSwitch::sign;
+    return (d > 0.0) & (resolved | plain);
   }
 
   /// The same at a cell centre j, from d_left = u_j - u_j-1 and d_right = u_j+1 - u_j: `sign`, the
