@@ -29,7 +29,7 @@ class CentralScheme {
       : sh_(physics), n_(cells), beta_active_(physics.k_active * physics.g_normal),
         beta_passive_(physics.k_passive * physics.g_normal) {
     const int p = cells + 2 * State::ghosts;
-    for (auto* a : {&dh_, &dm_, &hp_, &up_, &flux_, &hs_, &ms_, &dhs_, &dms_, &phi_, &h_new_, &m_new_, &held_})
+    for (auto* a : {&dh_, &dm_, &hp_, &up_, &flux_, &hs_, &ms_, &dhs_, &dms_, &phi_, &h_new_, &m_new_, &held_, &rise_})
       a->setZero(p);
   }
 
@@ -136,6 +136,9 @@ class CentralScheme {
     const double act = sh_.k_active * sh_.g_normal / w.dx, pass = sh_.k_passive * sh_.g_normal / w.dx;
     const double along = sh_.g_along, bound = sh_.friction;
     const int last = static_cast<int>(w.h.size()) - 1;
+    double* __restrict rises = rise_.data();
+#pragma omp simd
+    for (int i = 0; i < last; ++i) rises[i] = sh_.rise(h[i], u[i], h[i + 1], u[i + 1]);  // across x_{i+1/2}
 #pragma omp simd
     for (int i = 1; i < last; ++i) {
       // static hold of the interface x_{i+1/2} (see hold_ends): the driving force per unit mass over
@@ -155,7 +158,7 @@ class CentralScheme {
       const double wet = (h[i - 1] > h_dry) & (h[i + 1] > h_dry) ? 1.0 : 0.0;
       dh[i] = wet * Limiter::slope(h[i] - h[i - 1], h[i + 1] - h[i]);
       dm[i] = wet * Limiter::slope(m[i] - m[i - 1], m[i + 1] - m[i]);
-      const bool extends = sh_.extends_at_centre(sh_.rise(h[i - 1], u[i - 1], h[i], u[i]), sh_.rise(h[i], u[i], h[i + 1], u[i + 1]));
+      const bool extends = sh_.extends_at_centre(rises[i - 1], rises[i]);
       const double beta = extends ? beta_act : beta_pass;
       const double h_half = std::max(h[i] - 0.5 * lambda * dm[i], 0.0);
       const double m_trial =
@@ -174,12 +177,11 @@ class CentralScheme {
   /// plus gravity on the trapezoidal mean depth hbar. Raw pointers, so that the loop vectorises.
   struct Staggered {
     const SavageHutter* sh;
-    const double *h, *m, *u, *dm, *hp, *up, *flux;
+    const double *rises, *m, *u, *dm, *hp, *up, *flux;  // rises: SavageHutter::rise across x_{k+1/2}
     double beta_active, beta_passive, lambda, gravity;  // gravity: dt g sin(zeta)
     /// SavageHutter::extends for this control volume [x_k, x_k+1].
     bool extends(int k) const {
-      return sh->extends(sh->rise(h[k - 1], u[k - 1], h[k], u[k]), sh->rise(h[k], u[k], h[k + 1], u[k + 1]),
-                         sh->rise(h[k + 1], u[k + 1], h[k + 2], u[k + 2]));
+      return sh->extends(rises[k - 1], rises[k], rises[k + 1]);
     }
     double trial_momentum(int k) const {
       const double hbar = 0.5 * (hp[k] + hp[k + 1]);
@@ -189,7 +191,7 @@ class CentralScheme {
     }
   };
   Staggered staggered(const State& w, double dt, double lambda) const {
-    return {&sh_, w.h.data(), w.m.data(), w.u.data(), dm_.data(), hp_.data(), up_.data(), flux_.data(), beta_active_, beta_passive_,
+    return {&sh_, rise_.data(), w.m.data(), w.u.data(), dm_.data(), hp_.data(), up_.data(), flux_.data(), beta_active_, beta_passive_,
             lambda, dt * sh_.g_along};
   }
 
@@ -416,7 +418,8 @@ class CentralScheme {
   Eigen::ArrayXd dhs_, dms_;        // their limited differences
   Eigen::ArrayXd phi_;              // mass through the interfaces x_{k+1/2}, per dx
   Eigen::ArrayXd h_new_, m_new_;
-  Eigen::ArrayXd held_;             // 1 where interface x_{k+1/2} is held at rest by friction, else 0
+  Eigen::ArrayXd held_;
+  Eigen::ArrayXd rise_;             // velocity rise across x_{k+1/2} as the K rule judges it (SavageHutter::rise)             // 1 where interface x_{k+1/2} is held at rest by friction, else 0
 };
 
 }  // namespace chute
