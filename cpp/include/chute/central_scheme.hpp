@@ -364,7 +364,7 @@ class CentralScheme {
         return (share - 1.0) * interface_momentum_flux(w, k, dt, lambda);
       }
       case End::Type::gate: {
-        const double beta = sh_.k(sh_.rise(w.h[k], w.u[k], w.h[k + 1], w.u[k + 1]) > 0.0) * sh_.g_normal;
+        const double beta = sh_.k(rise_[k] > 0.0) * sh_.g_normal;  // the predictor's rise across the gate
         const double q = end.depth * end.velocity;
         const double h_gate = std::max(end.depth, w.h[k + 1]);
         const double gate_momentum = lambda * (end.share * q * end.velocity + 0.5 * beta * h_gate * h_gate);

@@ -129,6 +129,13 @@ struct Scenario {
   Output output;
 };
 
+/// m, the silo gate's largest opening: inflow.depth, or the deepest hydrograph row if there is one.
+inline double gate_opening(const Inflow& in) {
+  double h = in.hydrograph.empty() ? in.depth : 0.0;
+  for (const auto& row : in.hydrograph) h = std::max(h, row.depth);
+  return h;
+}
+
 /// m, the scenario's depth scale H: the deepest of the silo gate's opening (and hydrograph depths) and
 /// the initial depths, or `initial_max` (the deepest cell of an initial state given as arrays). Every
 /// depth threshold is a fraction of H and every speed threshold a fraction of sqrt(g H), so that a
@@ -136,10 +143,7 @@ struct Scenario {
 /// A channel that holds nothing and receives nothing takes its length (so that thresholds stay > 0).
 inline double depth_scale(const Scenario& s, double initial_max = 0.0) {
   double h = initial_max;
-  if (s.boundary.upstream == BoundaryKind::inflow) {
-    h = std::max(h, s.inflow.hydrograph.empty() ? s.inflow.depth : 0.0);
-    for (const auto& row : s.inflow.hydrograph) h = std::max(h, row.depth);
-  }
+  if (s.boundary.upstream == BoundaryKind::inflow) h = std::max(h, gate_opening(s.inflow));
   if (s.initial.kind == InitialKind::dam_break) h = std::max({h, s.initial.depth_left, s.initial.depth_right});
   if (s.initial.kind == InitialKind::block) h = std::max(h, s.initial.depth);
   return h > 0.0 ? h : s.channel.length;

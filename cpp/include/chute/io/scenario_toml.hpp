@@ -602,8 +602,7 @@ inline void check_relations(const Scenario& s, const Origin& at) {
       fail(at("initial.depth"), "initial.depth = 0 is out of range for a block: allowed depth > 0");
   }
   if (s.inflow.model == InflowModel::reservoir && s.inflow.silo_height > 0) {
-    double opening = s.inflow.hydrograph.empty() ? s.inflow.depth : 0.0;
-    for (const auto& row : s.inflow.hydrograph) opening = std::max(opening, row.depth);
+    const double opening = gate_opening(s.inflow);
     if (!(s.inflow.silo_height > opening))
       fail(at("inflow.silo_height"), "inflow.silo_height = " + number(s.inflow.silo_height) +
                                          " does not exceed the gate opening " + number(opening) +
