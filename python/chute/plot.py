@@ -23,6 +23,7 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
+from . import _core
 from .results import SERIES_COLUMNS, Result
 from .scenario import Scenario
 
@@ -33,8 +34,8 @@ __all__ = ["save", "panels", "compare", "xt", "series", "shock_position", "u_max
 MASS = "0.6"  # grey fill of the granular mass
 SURFACE = "red"  # the free surface
 VIEWS = ("bed", "inclined")
-PANEL_START, PANEL_STEP = 1.00, 0.2655  # s, the paper's panel 2 and the spacing of its panels
-PANELS = 22  # the paper's Figs. 3 and 9 have panels 1-22 (0.73-6.31 s)
+PANEL_START, PANEL_STEP, PANELS = _core.paper_panels()  # s, the paper's panel 2 and the spacing of its panels;
+# its Figs. 3 and 9 have panels 1-22 (0.73-6.31 s): chute/scenario.hpp, as output.times = "paper" runs them
 # line styles of overlaid variants (Fig. 10: dotted dark, solid green, dashed red, then more)
 STYLES = [("k", ":"), ("green", "-"), ("red", "--"), ("blue", "-."), ("orange", "-"), ("purple", "--")]
 PAGE = (8.5, 11.0)  # in, a letter page: every figure fits it upright or turned (11 x 8.5)
@@ -50,7 +51,7 @@ _LARGEST_PANEL = 6.5  # in, the longer side of one panel at most
 
 def paper_time(k: int) -> float:
     """s, the time of the paper's panel k (Figs. 3-10): 1.00 + (k - 2) * 0.2655."""
-    return PANEL_START + (k - 2) * PANEL_STEP
+    return _core.paper_panel_time(k)
 
 
 def paper_panel(t: float, tol: float = 5e-4) -> int | None:

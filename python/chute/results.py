@@ -15,37 +15,21 @@ from .scenario import Scenario, ScenarioError, checked_text
 __all__ = ["Result", "Series", "UnknownSeries", "load", "output_table", "SERIES_COLUMNS", "EVENTS", "MEANINGS"]
 
 # name -> (units, long_name) as the file's attributes ("m", "m s-1", "m3", "N m-1", ...), and name ->
-# meaning in full, from the C++ tables that also write the file (io/hdf5.hpp; definitions: diagnostics.hpp)
-SERIES_COLUMNS = {name: (units, long_name) for name, units, long_name, _, _ in _core.series_columns()}
+# meaning in full: the C++ output schema (chute/output_schema.hpp) that also writes and reads the files
+SERIES_COLUMNS = {name: (units, long_name) for name, units, long_name, *_ in _core.series_columns()}
 EVENTS = {name: (units, long_name) for name, units, long_name, _ in _core.event_attributes()}
-_FORMER = {former: name for name, *_, former in _core.series_columns() if former}  # earlier files' names
-_VARIABLES = {  # the snapshot variables, as in the file
-    "x": ("m", "cell centre, along the bed from the gate"),
-    "time": ("s", "snapshot time"),
-    "h": ("m", "bed-normal flow depth"),
-    "u": ("m s-1", "depth-averaged velocity along the bed"),
-}
-_LAYERS = {  # with inflow.materials
-    "strata": ("m", "materials' depth shares of each column stacked in release order (depth-averaged composition, "
-                    "not layers)"),
-    "isochrons": ("m", "top of each material's deposit layer above the bed (nested; layer k between isochrons k-1 "
-                       "and k)"),
-    "isochron_time": ("s", "time each isochron was taken"),
-}
+_FORMER = {former: name for name, _, _, _, former, _ in _core.series_columns() if former}  # earlier files' names
+_VARIABLES = {name: (units, long_name) for name, where, _, units, long_name, _ in _core.output_variables()
+              if where == "snapshots"}  # x, time, h, u
+_LAYERS = {name: (units, long_name) for name, where, _, units, long_name, _ in _core.output_variables()
+           if where == "materials" and units}  # with inflow.materials: strata, isochrons, isochron_time
 MEANINGS = {
-    "x": "cell centres, (j + 1/2) channel.length / cells",
-    "time": "snapshot times: output.times, every output.every, and t_end",
-    "h": "flow depth normal to the bed, (time, x)",
-    "u": "depth-averaged velocity along the bed, (time, x)",
-    "strata": "the tracer shares of each column stacked in release order, (time, material, x): the depth-averaged "
-              "composition of a column, not layers",
-    "isochrons": "top of each release's deposit layer above the bed, (material, x), nested: layer k lies between "
-                 "isochrons k-1 (the bed for k = 0) and k (paper Fig. 8)",
-    "isochron_time": "when each isochron was taken, (material)",
-    **{name: meaning for name, _, _, meaning, _ in _core.series_columns() if name != "time"},
+    **{name: meaning for name, *_, meaning in _core.output_variables()},
+    **{name: meaning for name, _, _, meaning, _, _ in _core.series_columns() if name != "time"},
     **{name: meaning for name, _, _, meaning in _core.event_attributes()},
 }
-_SERIES_TIME = next(meaning for name, _, _, meaning, _ in _core.series_columns() if name == "time")
+_SAMPLED = {name: sampled for name, *_, sampled in _core.series_columns()}  # how each series column is sampled
+_SERIES_TIME = next(meaning for name, _, _, meaning, _, _ in _core.series_columns() if name == "time")
 
 
 def _described(variables: Mapping[str, tuple], meanings: Mapping[str, str] = MEANINGS) -> str:
@@ -57,13 +41,14 @@ def _series_described() -> str:
 
 
 def output_table() -> str:
-    """Every output variable as a Markdown table (name, where, units, meaning), from the same tables as
-    the files; README.md holds it."""
+    """Every output variable as a Markdown table (name, where and how it is sampled, units, meaning), from
+    the output schema that writes the files (chute/output_schema.hpp); README.md holds it."""
     rows = ["| name | in the file | units | meaning |", "|---|---|---|---|"]
     for where, variables in (("dataset", _VARIABLES), ("dataset, with materials", _LAYERS),
                              ("series/", SERIES_COLUMNS), ("root attribute", EVENTS)):
         meanings = {**MEANINGS, "time": _SERIES_TIME} if variables is SERIES_COLUMNS else MEANINGS
-        rows += [f"| `{name}` | {where} | {units} | {meanings[name]} |" for name, (units, _) in variables.items()]
+        rows += [f"| `{name}` | {where}{', ' + _SAMPLED[name] if variables is SERIES_COLUMNS else ''} | {units} | "
+                 f"{meanings[name]} |" for name, (units, _) in variables.items()]
     return "\n".join(rows) + "\n"
 
 

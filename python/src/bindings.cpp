@@ -55,12 +55,12 @@ Eigen::ArrayXXd to_eigen_2d(py::handle value, const std::string& name) {
   return Eigen::Map<const RowMajor>(a.data(), a.shape(0), a.shape(1));
 }
 
-// --- Result <-> dict: the one place that names the fields (series columns and events come from hdf5.hpp) ---
+// --- Result <-> dict: the one place that names the fields (series columns and events come from output_schema.hpp) ---
 
 py::dict to_dict(const chute::Result& r) {
   py::dict series;
-  for (const auto& c : chute::h5detail::series_columns()) {
-    const std::vector<double>& v = r.series.*c.member;
+  for (const auto& c : chute::series_quantities) {
+    const std::vector<double>& v = r.series.*c.column;
     series[c.name] = to_numpy(v.data(), py::ssize_t(v.size()));
   }
   py::dict d;
@@ -81,13 +81,13 @@ py::dict to_dict(const chute::Result& r) {
     d["isochrons"] = to_numpy(r.isochrons);
     d["isochron_time"] = to_numpy(r.isochron_time.data(), py::ssize_t(r.isochron_time.size()));
   }
-  for (const auto& e : chute::h5detail::event_attributes()) d[e.name] = r.events.*e.member;
+  for (const auto& e : chute::event_quantities) d[e.name] = r.events.*e.member;
   d["steps"] = r.steps;
   d["complete"] = r.complete;
   d["message"] = r.message;
   d["scenario"] = r.scenario_toml;
   py::dict provenance;
-  for (const auto& [name, member] : chute::h5detail::provenance_attributes()) provenance[name] = r.provenance.*member;
+  for (const auto& [name, member] : chute::provenance_quantities) provenance[name] = r.provenance.*member;
   provenance["restarts"] = r.provenance.restarts;
   d["provenance"] = provenance;
   return d;
@@ -100,8 +100,8 @@ chute::Result from_dict(const py::dict& d) {
   r.h = to_eigen_2d(d["h"], "h");
   r.u = to_eigen_2d(d["u"], "u");
   const py::dict series = d["series"].cast<py::dict>();
-  for (const auto& c : chute::h5detail::series_columns())
-    r.series.*c.member = to_vector(series[c.name], std::string("series['") + c.name + "']");
+  for (const auto& c : chute::series_quantities)
+    r.series.*c.column = to_vector(series[c.name], std::string("series['") + c.name + "']");
   if (d.contains("materials") && !d["strata"].is_none()) {
     r.materials = d["materials"].cast<std::vector<std::string>>();
     const Array top = py::cast<Array>(d["strata"]);
@@ -112,14 +112,14 @@ chute::Result from_dict(const py::dict& d) {
       r.isochron_time = to_vector(d["isochron_time"], "isochron_time");
     }
   }
-  for (const auto& e : chute::h5detail::event_attributes()) r.events.*e.member = d[e.name].cast<double>();
+  for (const auto& e : chute::event_quantities) r.events.*e.member = d[e.name].cast<double>();
   r.steps = d["steps"].cast<long long>();
   r.complete = d["complete"].cast<bool>();
   r.message = d["message"].cast<std::string>();
   r.scenario_toml = d["scenario"].cast<std::string>();
   if (d.contains("provenance")) {
     const py::dict p = d["provenance"].cast<py::dict>();
-    for (const auto& [name, member] : chute::h5detail::provenance_attributes())
+    for (const auto& [name, member] : chute::provenance_quantities)
       if (p.contains(name)) r.provenance.*member = p[name].cast<std::string>();
     if (p.contains("restarts")) r.provenance.restarts = p["restarts"].cast<long long>();
   }
@@ -306,16 +306,27 @@ PYBIND11_MODULE(_core, m) {
     return std::vector<std::string>(names.begin(), names.end());
   }, "Names accepted by numerics.limiter.");
   m.def("series_columns", [] {
-    std::vector<std::tuple<std::string, std::string, std::string, std::string, std::string>> out;
-    for (const auto& c : chute::h5detail::series_columns())
-      out.emplace_back(c.name, c.units, c.long_name, c.meaning, c.former ? c.former : "");
+    std::vector<std::tuple<std::string, std::string, std::string, std::string, std::string, std::string>> out;
+    for (const auto& c : chute::series_quantities)
+      out.emplace_back(c.name, c.units, c.long_name, c.meaning, c.former ? c.former : "", chute::sampling_text(c.sampling));
     return out;
-  }, "The series variables as (name, units, long_name, meaning, former name or ''), in file order.");
+  }, "The series variables as (name, units, long_name, meaning, former name or '', how sampled), in file order.");
   m.def("event_attributes", [] {
     std::vector<std::tuple<std::string, std::string, std::string, std::string>> out;
-    for (const auto& e : chute::h5detail::event_attributes()) out.emplace_back(e.name, e.units, e.long_name, e.meaning);
+    for (const auto& e : chute::event_quantities) out.emplace_back(e.name, e.units, e.long_name, e.meaning);
     return out;
   }, "The events (scalar root attributes) as (name, units, long_name, meaning), in file order.");
+  m.def("paper_panels", [] {
+    return std::make_tuple(chute::paper_panels::second, chute::paper_panels::step, chute::paper_panels::count);
+  }, "The paper's panels: (s, the time of panel 2; s between panels; panels in its Figs. 3 and 9).");
+  m.def("paper_panel_time", &chute::paper_panel_time, py::arg("k"), "s, the time of the paper's panel k.");
+  m.def("output_variables", [] {
+    std::vector<std::tuple<std::string, std::string, std::string, std::string, std::string, std::string>> out;
+    for (const auto& v : chute::variables)
+      out.emplace_back(v.name, v.placement == chute::Placement::snapshots ? "snapshots" : "materials", v.dims, v.units,
+                       v.long_name, v.meaning);
+    return out;
+  }, "The datasets besides the series as (name, 'snapshots' or 'materials', dims, units, long_name, meaning).");
   m.def(
       "earth_pressure_coefficients",
       [](double phi, double delta) {

@@ -45,10 +45,10 @@ Result small_result(int cells = 10) {
   auto& s = r.series;
   s.time = {0, 0.25, 0.5, 0.75, 1.0};  // five samples, three snapshots: distinct dimensions
   int column = 0;
-  for (const auto& c : chute::h5detail::series_columns())
-    if (c.member != &chute::Series::time) {
+  for (const auto& c : chute::series_quantities)
+    if (c.column != &chute::Series::time) {
       ++column;
-      for (int k = 0; k < 5; ++k) (s.*c.member).push_back(k == 2 ? chute::undefined : 1e-3 * column * k);
+      for (int k = 0; k < 5; ++k) (s.*c.column).push_back(k == 2 ? chute::undefined : 1e-3 * column * k);
     }
   r.events = {0.9, 4.46, chute::undefined};
   r.steps = 1234;
@@ -94,17 +94,17 @@ void expect_same(const Result& a, const Result& b) {
   EXPECT_TRUE((a.h == b.h).all());
   EXPECT_TRUE((a.u == b.u).all());
   const auto same = [](double x, double y) { return x == y || (std::isnan(x) && std::isnan(y)); };
-  for (const auto& c : chute::h5detail::series_columns()) {
-    const auto &x = a.series.*c.member, &y = b.series.*c.member;
+  for (const auto& c : chute::series_quantities) {
+    const auto &x = a.series.*c.column, &y = b.series.*c.column;
     EXPECT_TRUE(std::equal(x.begin(), x.end(), y.begin(), y.end(), same)) << c.name;
   }
-  for (const auto& e : chute::h5detail::event_attributes())
+  for (const auto& e : chute::event_quantities)
     EXPECT_TRUE(same(a.events.*e.member, b.events.*e.member)) << e.name;
   EXPECT_EQ(a.steps, b.steps);
   EXPECT_EQ(a.complete, b.complete);
   EXPECT_EQ(a.scenario_toml, b.scenario_toml);
   EXPECT_EQ(a.message, b.message);
-  for (const auto& [name, member] : chute::h5detail::provenance_attributes())
+  for (const auto& [name, member] : chute::provenance_quantities)
     EXPECT_EQ(a.provenance.*member, b.provenance.*member) << name;
   EXPECT_EQ(a.provenance.restarts, b.provenance.restarts);
 }
@@ -204,7 +204,7 @@ TEST_F(Hdf5, NoSnapshotsYet) {
   r.time.clear();
   r.h.resize(0, 10);
   r.u.resize(0, 10);
-  for (const auto& c : chute::h5detail::series_columns()) (r.series.*c.member).resize(1);
+  for (const auto& c : chute::series_quantities) (r.series.*c.column).resize(1);
   r.events = {};
   chute::write_result(file("empty.h5"), r);
   const Result back = chute::read_result(file("empty.h5"));
@@ -213,7 +213,7 @@ TEST_F(Hdf5, NoSnapshotsYet) {
   EXPECT_EQ(back.h.rows(), 0);
   EXPECT_EQ(back.h.cols(), 10);
 
-  for (const auto& c : chute::h5detail::series_columns()) (r.series.*c.member).clear();  // no run records nothing
+  for (const auto& c : chute::series_quantities) (r.series.*c.column).clear();  // no run records nothing
   chute::write_result(file("empty.h5"), r);
   EXPECT_NE(error_of([&] { chute::read_result(file("empty.h5")); }).find("dataset 'series/time' is empty"),
             std::string::npos);
@@ -492,7 +492,7 @@ TEST_F(Hdf5, DatasetsCarryFletcher32AndGroupsTheirChecksums) {
   ASSERT_GE(f, 0);
   std::vector<std::string> numeric = {"x", "time", "h", "u", "strata", "isochrons", "isochron_time", "resume/h",
                                       "resume/m", "resume/u", "resume/tracers", "resume/isochrons", "resume/isochron_time"};
-  for (const auto& col : chute::h5detail::series_columns()) numeric.push_back(std::string("series/") + col.name);
+  for (const auto& col : chute::series_quantities) numeric.push_back(std::string("series/") + col.name);
   for (const std::string& name : numeric) EXPECT_TRUE(chute::h5detail::has_fletcher32(f, name.c_str())) << name;
   const auto listed = [](const std::vector<chute::h5detail::Checksum>& items) {
     std::vector<std::string> names;
@@ -702,5 +702,15 @@ TEST_F(Hdf5, AChangedColumnOfAnEarlierFileIsRefusedUnderItsFormerName) {
 }
 
 TEST(Hdf5Tables, TheMemoryEstimateCountsEverySeriesColumn) {
-  EXPECT_EQ(std::size_t(chute::resources::series_columns), chute::h5detail::series_columns().size());
+  // the memory estimate counts the columns that a file holds
+  const Result r = small_result();
+  const std::string path = (fs::temp_directory_path() / ("chute_columns_" + std::to_string(::getpid()) + ".h5")).string();
+  chute::write_result(path, r);
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  H5G_info_t info{};
+  EXPECT_GE(H5Gget_info_by_name(f, "series", &info, H5P_DEFAULT), 0);
+  EXPECT_EQ(info.nlinks, hsize_t(chute::resources::series_columns));
+  H5Fclose(f);
+  fs::remove(path);
 }

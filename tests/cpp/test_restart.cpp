@@ -66,8 +66,8 @@ void expect_identical(const Result& a, const Result& b) {
   EXPECT_TRUE(same_bits(a.isochrons, b.isochrons));
   EXPECT_TRUE(same_bits(a.isochron_time, b.isochron_time));
   EXPECT_EQ(a.materials, b.materials);
-  for (const auto& c : h5detail::series_columns()) EXPECT_TRUE(same_bits(a.series.*c.member, b.series.*c.member)) << c.name;
-  for (const auto& e : h5detail::event_attributes()) EXPECT_TRUE(same_bits(a.events.*e.member, b.events.*e.member)) << e.name;
+  for (const auto& c : series_quantities) EXPECT_TRUE(same_bits(a.series.*c.column, b.series.*c.column)) << c.name;
+  for (const auto& e : event_quantities) EXPECT_TRUE(same_bits(a.events.*e.member, b.events.*e.member)) << e.name;
 }
 
 /// Runs s, stopping after `stop_after` steps; returns the result so far and the state to go on from.

@@ -78,6 +78,13 @@ def test_paper_panel_numbers():
     assert chute.plot.paper_panel(6.5755) is None  # the spacing continued past the paper's 22 panels
 
 
+def test_the_figures_label_the_panels_that_output_times_paper_runs():
+    times = chute._core.snapshot_times('[output]\nt_end = 6.4\ntimes = "paper"\n')
+    assert len(times) == chute.plot.PANELS + 1  # the 22 panels, then t_end
+    assert [chute.plot.paper_panel(t) for t in times[:-1]] == list(range(1, chute.plot.PANELS + 1))
+    assert all(t == chute.plot.paper_time(k) for k, t in enumerate(times[:-1], start=1))  # bitwise the run's times
+
+
 def lowest_grey_rows(path, ax):
     """Image row (counted downwards) of the lowest grey pixel inside ax, in the left and right fifths of the mass."""
     grey = masks(path)[1]

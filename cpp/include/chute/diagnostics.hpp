@@ -1,6 +1,7 @@
 /// Diagnostics of a run: per-state quantities (one series row each) and the run's events (scalars),
 /// the paper's Fig. 11 and section IV B / V C quantities. This header is where each quantity is
-/// defined, with its units; io/hdf5.hpp names them in files (same names) and Python shows the same.
+/// defined, with its units; output_schema.hpp gives each its row (name, unit, words for people), which
+/// the files, Python and the README show.
 /// Everything here is a pure function of the state; the time loop (simulation.hpp) calls it.
 #pragma once
 
@@ -40,8 +41,8 @@ inline constexpr double speed_tie = 1e-3;
 /// a thickening but still supercritical stream (the fronts before impact) from counting. Before
 /// impact the flow is supercritical everywhere downstream of its fastest cell: no jump. In the
 /// reflected bore (uniform stream, jump ~3 cells wide) shock lies up to 4 cells upstream of the exact
-/// jump and x_steepest_rise within a cell of it (test_diagnostics.cpp). io/hdf5.hpp series_columns()
-/// says the same for people (Python's Result.describe(), README's output table).
+/// jump and x_steepest_rise within a cell of it (test_diagnostics.cpp). output_schema.hpp's
+/// series_quantities says the same for people (Python's Result.describe(), README's output table).
 struct Diagnostics {
   // m^3, in the channel (all cells)
   double volume = 0.0;

@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "chute/output_schema.hpp"
 #include "chute/scenario.hpp"
 
 namespace chute {
@@ -36,7 +37,7 @@ constexpr int tracer_doubles = 4;
 // a snapshot is held twice at the peak: by the Recorder and by the Result it fills (or by the Result
 // and the row-major copy that the HDF5 writer makes, or by the Result and its numpy arrays)
 constexpr int snapshot_copies = 2;
-constexpr int series_columns = 17;  // doubles per series row (hdf5.hpp series_columns(); test_hdf5.cpp checks)
+constexpr int series_columns = int(series_count);  // doubles per series row (output_schema.hpp)
 constexpr double series_row_bytes = 8.0 * series_columns * snapshot_copies;
 
 }  // namespace resources

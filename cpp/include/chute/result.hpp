@@ -15,7 +15,8 @@
 namespace chute {
 
 /// One row per series sample (see Output::series_interval). The diagnostics are defined, with units,
-/// in diagnostics.hpp; io/hdf5.hpp series_columns() lists the columns for files and Python.
+/// in diagnostics.hpp; output_schema.hpp's series_quantities gives each column its row (a column
+/// without one does not compile).
 struct Series {
   std::vector<double> time;      // s
   std::vector<double> released;  // m^3 that entered through the upstream boundary

@@ -165,12 +165,23 @@ inline double depth_scale(const Scenario& s, double initial_max = 0.0) {
   return h > 0.0 ? h : s.channel.length;
 }
 
-/// The paper's panel times up to t_end: panel 2 at 1.00 s, one panel every 0.2655 s (Figs. 3, 9);
-/// at most `max_count` of them (so t_end = inf or 1e12 cannot exhaust the memory).
+/// The paper's panels (Figs. 3 to 10): panel 2 at 1.00 s, one panel every 0.2655 s; its Figs. 3 and 9 show
+/// panels 1 to 22 (0.73 to 6.31 s). The one statement of them: Python's chute.plot takes them from here.
+namespace paper_panels {
+inline constexpr double second = 1.00;  // s, the time of panel 2
+inline constexpr double step = 0.2655;  // s between panels
+inline constexpr int count = 22;        // panels of Figs. 3 and 9
+}  // namespace paper_panels
+
+/// s, the time of the paper's panel k: 1.00 + (k - 2) 0.2655.
+constexpr double paper_panel_time(int k) { return paper_panels::second + (k - 2) * paper_panels::step; }
+
+/// The paper's panel times up to t_end, panel 1 on (output.times = "paper"); at most `max_count` of them
+/// (so t_end = inf or 1e12 cannot exhaust the memory).
 inline std::vector<double> paper_panel_times(double t_end, std::size_t max_count = 1'000'000) {
   std::vector<double> times;
   for (int panel = 1; times.size() < max_count; ++panel) {
-    const double t = 1.00 + (panel - 2) * 0.2655;
+    const double t = paper_panel_time(panel);
     if (!(t <= t_end + 1e-12)) break;  // also ends for t_end = nan
     times.push_back(t);
   }

@@ -18,6 +18,7 @@
 #include "chute/diagnostics.hpp"
 #include "chute/limiters.hpp"
 #include "chute/materials.hpp"
+#include "chute/output_schema.hpp"
 #include "chute/result.hpp"
 #include "chute/savage_hutter.hpp"
 #include "chute/scenario.hpp"
@@ -36,14 +37,6 @@ inline std::string time_text(double t) {
   std::snprintf(buf, sizeof buf, "%.9g", t);
   return buf;
 }
-
-/// One row of the series group.
-struct Sample {
-  double time = 0.0;
-  double released = 0.0;  // m^3 through the gate
-  double outflow = 0.0;   // m^3 through outflow ends
-  Diagnostics diagnostics;
-};
 
 /// Initial depth and velocity on the cells, from the scenario's `initial` table.
 inline State initial_state(const Scenario& s) {
@@ -371,15 +364,9 @@ struct Recorder {
     u.emplace_back(w.velocity());
     if (tracers.active()) strata.push_back(tracers.strata());
   }
-  void sample(const Sample& s) {
-    Series& r = result.series;
-    const Diagnostics& d = s.diagnostics;
-    r.time.push_back(s.time), r.released.push_back(s.released), r.outflow.push_back(s.outflow);
-    r.volume.push_back(d.volume), r.u_max.push_back(d.u_max), r.x_u_max.push_back(d.x_u_max);
-    r.u_mean.push_back(d.u_mean), r.h_wall.push_back(d.h_wall), r.front.push_back(d.front);
-    r.shock.push_back(d.shock), r.x_steepest_rise.push_back(d.x_steepest_rise);
-    r.support.push_back(d.support), r.deposited.push_back(d.deposited), r.deposit_length.push_back(d.deposit_length);
-    r.wall_force.push_back(d.wall_force), r.wall_pressure.push_back(d.wall_pressure);
+  void sample(const Sample& s) {  // a value per column of the schema (output_schema.hpp), but those after the run
+    for (const SeriesQuantity& q : series_quantities)
+      if (q.of_row) (result.series.*q.column).push_back(q.of_row(s));
   }
   bool proceed(double, long long) { return true; }
 
@@ -401,7 +388,8 @@ struct Recorder {
       out.isochrons = sim.isochrons().tops(w.depth(), w.velocity());
       out.isochron_time = sim.isochrons().times(sim.time());
     }
-    out.series.shock_speed = rate(out.series.time, out.series.shock);
+    for (const SeriesQuantity& q : series_quantities)
+      if (q.of_series) out.series.*q.column = q.of_series(out.series);
     out.events = sim.events();
     out.steps = sim.steps();
     return out;

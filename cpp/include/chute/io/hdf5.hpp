@@ -5,10 +5,10 @@
 ///   /time  float64 (time)     dimension scale "time", units s
 ///   /h, /u float64 (time, x)  row-major, scales attached
 ///   /series/time  float64 (time), dimension scale "time" of the group, units s
-///   /series/<name>  float64 (time), units and long_name attributes, for each of series_columns()
+///   /series/<name>  float64 (time), units and long_name attributes, for each of series_quantities
 ///   root attributes: scenario, message (scalar variable-length UTF-8 strings),
 ///                    steps, cells (int64), complete (int8, 0 or 1),
-///                    <name> (float64, NaN if it did not happen) for each of event_attributes(),
+///                    <name> (float64, NaN if it did not happen) for each of event_quantities,
 ///                    provenance: chute_version, build_type, git_revision, compiler, host, started,
 ///                    finished (strings, times UTC ISO 8601), restarts (int64)
 ///   with inflow.materials: /material (names, dimension scale), /strata (time, material, x) the
@@ -56,6 +56,7 @@
 
 #include "chute/io/files.hpp"
 #include "chute/io/scenario_toml.hpp"
+#include "chute/output_schema.hpp"
 #include "chute/resources.hpp"
 #include "chute/result.hpp"
 #include "chute/state.hpp"
@@ -210,95 +211,9 @@ inline Handle put_dataset(hid_t loc, const char* name, const std::vector<hsize_t
   return d;
 }
 
-/// The series columns in file order. `long_name` is the file's attribute; `meaning` says it in full for
-/// people (Python's Result.describe() and docstrings, README's output table); the definitions are
-/// diagnostics.hpp's. A column renamed since earlier files has its `former` name, which reading maps
-/// to the new one; one `added` since is absent from earlier files and reads as NaN.
-struct Column {
-  const char* name;
-  std::vector<double> Series::*member;
-  const char* units;
-  const char* long_name;
-  const char* meaning;
-  const char* former;  // its name in earlier files, or nullptr
-  bool added;          // absent from earlier files: read as NaN
-};
-inline const std::vector<Column>& series_columns() {
-  static const std::vector<Column> cols = {
-      {"time", &Series::time, "s", "time of the series sample",
-       "time of the row: 0, every output.series_interval, and t_end", nullptr, false},
-      {"volume", &Series::volume, "m3", "volume in the channel",
-       "material in the channel: the sum of h dx times channel.width", nullptr, false},
-      {"released", &Series::released, "m3", "volume released through the upstream boundary",
-       "material that has entered through the silo gate so far", nullptr, false},
-      {"outflow", &Series::outflow, "m3", "volume that left through the boundaries",
-       "material that has left through outflow ends so far", nullptr, false},
-      {"u_max", &Series::u_max, "m s-1", "largest speed over cells reached by the flow (deeper than front_ratio H)",
-       "largest |u| over the cells reached by the flow (deeper than output.front_ratio H); 0 if none moves", nullptr,
-       false},
-      {"x_u_max", &Series::x_u_max, "m", "position of u_max (downstream-most on ties)",
-       "centre of the downstream-most cell reached by the flow with |u| within 0.1 % of u_max; 0 if none moves",
-       nullptr, false},
-      {"h_wall", &Series::h_wall, "m", "depth in the cell next to the downstream end",
-       "depth of the last cell, next to the downstream end", nullptr, false},
-      {"front", &Series::front, "m", "downslope-most point deeper than front_ratio H (0 when dry)",
-       "downstream edge of the downstream-most cell reached by the flow; 0 when none is", nullptr, false},
-      {"u_mean", &Series::u_mean, "m s-1", "mean speed, sum(h |u|) / sum(h)",
-       "mean speed sum(h |u|) / sum(h) over all cells; 0 when the channel is empty", nullptr, false},
-      {"shock", &Series::shock, "m", "granular jump position, x_u_max upstream of the jump (NaN: no jump)",
-       "the granular jump's position as the paper takes it (sec. V C): x_u_max, when some cell downstream of it is "
-       "at least twice as deep and subcritical; NaN without a jump", nullptr, false},
-      {"x_steepest_rise", &Series::x_steepest_rise, "m", "position of the steepest depth rise downstream of x_u_max (NaN: no jump)",
-       "with a jump, the cell interface with the largest depth rise downstream of x_u_max, the jump's face (a "
-       "position; earlier files call it shock_depth); NaN without a jump", "shock_depth", false},
-      {"shock_speed", &Series::shock_speed, "m s-1", "time derivative of shock (NaN where undefined)",
-       "rate of change of shock, by central differences over the rows; NaN at the first and last rows and next to NaN",
-       nullptr, false},
-      {"support", &Series::support, "m", "distance from the downstream end to the shock (NaN: no jump)",
-       "the deposit's extent from the downstream end (paper sec. IV B): channel.length - shock with a jump; without "
-       "one, a heap against the wall that is subcritical back to a shallow toe: channel.length - toe; else NaN "
-       "(deposit_length needs neither)", nullptr, false},
-      {"deposited", &Series::deposited, "m3", "volume at rest",
-       "volume of the cells reached by the flow that are at rest (u = 0 exactly)", nullptr, false},
-      {"deposit_length", &Series::deposit_length, "m", "bed length under the deposit at rest",
-       "bed length under the deposit at rest: dx times the cells deeper than output.front_ratio H with u = 0; needs "
-       "no jump and no wall (NaN in files written before it existed)", nullptr, true},
-      {"wall_force", &Series::wall_force, "N m-1", "force on the downstream wall per unit width (NaN: no wall)",
-       "force on the downstream wall per metre of channel width, density (beta h^2 / 2 + h u^2) in the last cell "
-       "with beta = K_pass g cos(zeta); NaN unless boundary.downstream = \"wall\"", nullptr, false},
-      {"wall_pressure", &Series::wall_pressure, "Pa", "mean pressure over the wall's wetted height (NaN: no wall)",
-       "mean pressure over the wall's wetted height, wall_force / h_wall (0 when dry); NaN unless a wall", nullptr,
-       false}};
-  return cols;
-}
-
-/// The events in file order (root attributes): name, member, units, long_name, and meaning in full.
-struct EventAttribute {
-  const char* name;
-  double Events::*member;
-  const char* units;
-  const char* long_name;
-  const char* meaning;
-};
-inline const std::vector<EventAttribute>& event_attributes() {
-  static const std::vector<EventAttribute> attrs = {
-      {"impact_time", &Events::impact_time, "s", "first time the front reaches the downstream end",
-       "first time one of the last two cells is reached by the flow, to one time step; NaN if never"},
-      {"impact_velocity", &Events::impact_velocity, "m s-1", "mean velocity of the last 5% of the channel then",
-       "mean velocity sum(h u) / sum(h) of the last 5 % of the channel at impact_time; NaN if no impact"},
-      {"stop_time", &Events::stop_time, "s", "time from which on the gate is closed and every cell deeper than rest_ratio H is at rest (|u| <= rest_froude sqrt(g H))",
-       "the first series row from which on the gate is closed and every cell deeper than output.rest_ratio H is "
-       "no faster than output.rest_froude sqrt(g H); NaN if the last row is not"}};
-  return attrs;
-}
-
-/// Provenance string attributes in file order.
-inline const std::vector<std::pair<const char*, std::string Provenance::*>>& provenance_attributes() {
-  static const std::vector<std::pair<const char*, std::string Provenance::*>> attrs = {
-      {"chute_version", &Provenance::version}, {"build_type", &Provenance::build_type},
-      {"git_revision", &Provenance::git_revision}, {"compiler", &Provenance::compiler},
-      {"host", &Provenance::host}, {"started", &Provenance::started}, {"finished", &Provenance::finished}};
-  return attrs;
+/// A variable of the output schema (output_schema.hpp), its units and long_name from there.
+inline Handle put_variable(hid_t loc, const Variable& v, const std::vector<hsize_t>& dims, const double* data) {
+  return put_dataset(loc, v.name, dims, data, v.units, v.long_name);
 }
 
 /// The scalars of the resume group: float64 members, then the int64 ones.
@@ -385,13 +300,13 @@ inline std::vector<Checksum> contents_checksums(const Result& r) {
       item("dataset", "isochron_time", Digest().reals(r.isochron_time));
     }
   }
-  for (const auto& c : series_columns()) item("dataset", std::string("series/") + c.name, Digest().reals(r.series.*c.member));
+  for (const auto& c : series_quantities) item("dataset", std::string("series/") + c.name, Digest().reals(r.series.*c.column));
   item("attribute", "scenario", Digest().text(r.scenario_toml));
   item("attribute", "message", Digest().text(r.message));
   item("attribute", "steps", Digest().word(std::uint64_t(r.steps)));
   item("attribute", "complete", Digest().word(r.complete ? 1 : 0));
-  for (const auto& e : event_attributes()) item("attribute", e.name, Digest().real(r.events.*e.member));
-  for (const auto& [name, member] : provenance_attributes()) item("attribute", name, Digest().text(r.provenance.*member));
+  for (const auto& e : event_quantities) item("attribute", e.name, Digest().real(r.events.*e.member));
+  for (const auto& [name, member] : provenance_quantities) item("attribute", name, Digest().text(r.provenance.*member));
   item("attribute", "restarts", Digest().word(std::uint64_t(r.provenance.restarts)));
   return out;
 }
@@ -402,7 +317,7 @@ inline std::vector<Checksum> resume_checksums(const ResumeState& s) {
   const auto item = [&](const char* kind, std::string path, const Digest& d) { out.push_back({kind, std::move(path), d.value()}); };
   for (const auto& [name, member] : resume_reals()) item("attribute", name, Digest().real(s.*member));
   for (const auto& [name, member] : resume_counts()) item("attribute", name, Digest().word(std::uint64_t(s.*member)));
-  for (const auto& e : event_attributes()) item("attribute", e.name, Digest().real(s.events.*e.member));
+  for (const auto& e : event_quantities) item("attribute", e.name, Digest().real(s.events.*e.member));
   item("dataset", "h", Digest().reals(s.h));
   item("dataset", "m", Digest().reals(s.m));
   item("dataset", "u", Digest().reals(s.u));
@@ -474,8 +389,8 @@ inline void validate(const Result& r) {
     throw std::runtime_error("isochrons must be (materials, cells)");
   if (r.isochron_time.size() != (r.isochrons.size() > 0 ? std::size_t(layers) : 0))
     throw std::runtime_error("isochron_time must have one value per material with the isochrons");
-  for (const auto& c : series_columns())
-    if ((r.series.*c.member).size() != r.series.size())
+  for (const auto& c : series_quantities)
+    if ((r.series.*c.column).size() != r.series.size())
       throw std::runtime_error(std::string("series '") + c.name + "' has the wrong length");
 }
 
@@ -502,26 +417,20 @@ inline void write_strata(hid_t file, const Result& r, hid_t time_scale, hid_t x_
   // variable-length strings take no filters: the names are covered by the 'checksums' attribute only
   Handle m(H5Dcreate2(file, "material", type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose, what);
   check(H5Dwrite(m, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, names.data()), what);
-  put_attr(m, "long_name", std::string("released material, in release order"));
+  put_attr(m, "long_name", std::string(variable("material").long_name));
   check(H5DSset_scale(m, "material"), "cannot make 'material' a dimension scale");
   using RowMajor = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   const RowMajor top = r.strata;
-  Handle d = put_dataset(file, "strata", {nt, nm, nx}, top.data(), "m",
-                         "materials' depth shares of each column stacked in release order (depth-averaged "
-                         "composition, not layers)");
+  Handle d = put_variable(file, variable("strata"), {nt, nm, nx}, top.data());
   check(H5DSattach_scale(d, time_scale, 0), "cannot attach 'time' to strata");
   check(H5DSattach_scale(d, m, 1), "cannot attach 'material' to strata");
   check(H5DSattach_scale(d, x_scale, 2), "cannot attach 'x' to strata");
   if (r.isochrons.size() == 0) return;
   const RowMajor iso = r.isochrons;
-  Handle i = put_dataset(file, "isochrons", {nm, nx}, iso.data(), "m",
-                         "top of each material's deposit layer above the bed: the resting deposit's surface when "
-                         "the releases up to it had come to rest (nested; layer k between isochrons k-1 and k)");
+  Handle i = put_variable(file, variable("isochrons"), {nm, nx}, iso.data());
   check(H5DSattach_scale(i, m, 0), "cannot attach 'material' to isochrons");
   check(H5DSattach_scale(i, x_scale, 1), "cannot attach 'x' to isochrons");
-  Handle it = put_dataset(file, "isochron_time", {nm}, r.isochron_time.data(), "s",
-                          "time each isochron was taken (the final time: the deposit's volume never reached it, "
-                          "and for the last)");
+  Handle it = put_variable(file, variable("isochron_time"), {nm}, r.isochron_time.data());
   check(H5DSattach_scale(it, m, 0), "cannot attach 'material' to isochron_time");
 }
 
@@ -538,7 +447,7 @@ inline void write_resume(hid_t file, const ResumeState& r) {
            "cannot create group 'resume'");
   for (const auto& [name, member] : resume_reals()) put_attr(g, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &(r.*member));
   for (const auto& [name, member] : resume_counts()) put_attr(g, name, H5T_STD_I64LE, H5T_NATIVE_LLONG, &(r.*member));
-  for (const auto& e : event_attributes()) put_attr(g, e.name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &(r.events.*e.member));
+  for (const auto& e : event_quantities) put_attr(g, e.name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &(r.events.*e.member));
   const hsize_t n = hsize_t(r.h.size());
   put_raw(g, "h", {n}, r.h.data());
   put_raw(g, "m", {n}, r.m.data());
@@ -555,15 +464,13 @@ inline void write_resume(hid_t file, const ResumeState& r) {
 inline void write_contents(hid_t file, const Result& r) {
   using RowMajor = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   const hsize_t nt = r.time.size(), nx = hsize_t(r.x.size()), ns = r.series.size();
-  Handle x = put_dataset(file, "x", {nx}, r.x.data(), "m", "cell centre, along the bed from the gate");
-  Handle t = put_dataset(file, "time", {nt}, r.time.data(), "s", "snapshot time");
+  Handle x = put_variable(file, variable("x"), {nx}, r.x.data());
+  Handle t = put_variable(file, variable("time"), {nt}, r.time.data());
   check(H5DSset_scale(x, "x"), "cannot make 'x' a dimension scale");
   check(H5DSset_scale(t, "time"), "cannot make 'time' a dimension scale");
   const RowMajor h = r.h, u = r.u;
-  for (auto [name, data, units, long_name] :
-       {std::tuple{"h", h.data(), "m", "bed-normal flow depth"},
-        std::tuple{"u", u.data(), "m s-1", "depth-averaged velocity along the bed"}}) {
-    Handle d = put_dataset(file, name, {nt, nx}, data, units, long_name);
+  for (auto [name, data] : {std::pair{"h", h.data()}, std::pair{"u", u.data()}}) {
+    Handle d = put_variable(file, variable(name), {nt, nx}, data);
     check(H5DSattach_scale(d, t, 0), "cannot attach 'time' to " + std::string(name));
     check(H5DSattach_scale(d, x, 1), "cannot attach 'x' to " + std::string(name));
   }
@@ -573,8 +480,8 @@ inline void write_contents(hid_t file, const Result& r) {
   Handle g(H5Gcreate2(file, "series", H5P_DEFAULT, ordered(H5P_GROUP_CREATE), H5P_DEFAULT),
            H5Gclose, "cannot create group 'series'");
   std::vector<Handle> cols;
-  for (const auto& c : series_columns())
-    cols.push_back(put_dataset(g, c.name, {ns}, (r.series.*c.member).data(), c.units, c.long_name));
+  for (const auto& c : series_quantities)
+    cols.push_back(put_dataset(g, c.name, {ns}, (r.series.*c.column).data(), c.units, c.long_name));
   check(H5DSset_scale(cols[0], "time"), "cannot make 'series/time' a dimension scale");
   for (std::size_t i = 1; i < cols.size(); ++i)
     check(H5DSattach_scale(cols[i], cols[0], 0), "cannot attach 'series/time'");
@@ -586,9 +493,9 @@ inline void write_contents(hid_t file, const Result& r) {
   put_attr(file, "cells", H5T_STD_I64LE, H5T_NATIVE_LLONG, &cells);
   put_attr(file, "complete", H5T_STD_I8LE, H5T_NATIVE_SCHAR, &complete);
   put_attr(file, "message", r.message);
-  for (const auto& e : event_attributes())
+  for (const auto& e : event_quantities)
     put_attr(file, e.name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &(r.events.*e.member));
-  for (const auto& [name, member] : provenance_attributes()) put_attr(file, name, r.provenance.*member);
+  for (const auto& [name, member] : provenance_quantities) put_attr(file, name, r.provenance.*member);
   put_attr(file, "restarts", H5T_STD_I64LE, H5T_NATIVE_LLONG, &r.provenance.restarts);
   put_attr(file, "checksums", checksums_text(contents_checksums(r)));
 }
@@ -809,7 +716,7 @@ inline void check_contents(const Result& r, const Scenario& s) {
   if (r.complete && (r.time.size() != times.size() || rows.back() != s.output.t_end))
     refuse("attribute 'complete' = 1, but the snapshots or the series stop before output.t_end = " +
            number(s.output.t_end) + " s");
-  for (const auto& e : event_attributes()) {
+  for (const auto& e : event_quantities) {
     const double v = r.events.*e.member;
     const bool time = std::string(e.units) == "s";
     if (!(std::isnan(v) || (time ? v >= 0.0 && v <= s.output.t_end : std::isfinite(v))))
@@ -839,19 +746,19 @@ inline Result read_contents(hid_t file) {
   Handle g(H5Gopen2(file, "series", H5P_DEFAULT), H5Gclose, "cannot open group 'series'");
   // the columns as the file names them: a renamed one under its former name, one added since absent
   std::vector<std::pair<std::string, std::string>> stored_as;  // checksum path now, in the file ("" absent)
-  for (const auto& c : series_columns()) {
+  for (const auto& c : series_quantities) {
     const bool here = H5Lexists(g, c.name, H5P_DEFAULT) > 0;
     const bool former = !here && c.former && H5Lexists(g, c.former, H5P_DEFAULT) > 0;
     const std::string path = std::string("series/") + c.name;
     if (!here && !former && c.added) {
-      r.series.*c.member = std::vector<double>(r.series.size(), std::numeric_limits<double>::quiet_NaN());
+      r.series.*c.column = std::vector<double>(r.series.size(), std::numeric_limits<double>::quiet_NaN());
       stored_as.emplace_back(path, "");
       continue;
     }
     const char* name = former ? c.former : c.name;
     if (former) stored_as.emplace_back(path, std::string("series/") + name);
     std::vector<hsize_t> d;
-    r.series.*c.member = get_dataset(g, std::string("series/") + name, name, 1, d);
+    r.series.*c.column = get_dataset(g, std::string("series/") + name, name, 1, d);
     if (d[0] != r.series.size()) throw std::runtime_error("series datasets differ in length");
   }
 
@@ -862,8 +769,8 @@ inline Result read_contents(hid_t file) {
   if (complete != 0 && complete != 1)
     throw std::runtime_error("attribute 'complete' = " + std::to_string(complete) + ": allowed 0 or 1");
   r.complete = complete == 1;
-  for (const auto& e : event_attributes()) r.events.*e.member = get_double(file, e.name);
-  for (const auto& [name, member] : provenance_attributes())
+  for (const auto& e : event_quantities) r.events.*e.member = get_double(file, e.name);
+  for (const auto& [name, member] : provenance_quantities)
     if (H5Aexists(file, name) > 0) r.provenance.*member = get_string(file, name);
   if (H5Aexists(file, "restarts") > 0) r.provenance.restarts = get_int(file, "restarts");
   std::vector<Checksum> items = contents_checksums(r);
@@ -887,7 +794,7 @@ inline ResumeState read_resume_group(hid_t g) {
   ResumeState s;
   for (const auto& [name, member] : resume_reals()) s.*member = get_double(g, name);
   for (const auto& [name, member] : resume_counts()) s.*member = get_int(g, name);
-  for (const auto& e : event_attributes()) s.events.*e.member = get_double(g, e.name);
+  for (const auto& e : event_quantities) s.events.*e.member = get_double(g, e.name);
   std::vector<hsize_t> dims;
   for (auto [name, array] : {std::pair{"h", &s.h}, std::pair{"m", &s.m}, std::pair{"u", &s.u}}) {
     const std::vector<double> v = get_dataset(g, std::string("resume/") + name, name, 1, dims);
@@ -936,7 +843,7 @@ inline void check_resume(const ResumeState& st, const Result& r, const Scenario&
   if (std::memcmp(&st.initial_volume, &r.series.volume.front(), sizeof(double)) != 0)
     refuse(stated("attribute", "initial_volume", st.initial_volume) + " m3 differs from the first series row's volume " +
            number(r.series.volume.front()) + " m3");
-  for (const auto& e : event_attributes())
+  for (const auto& e : event_quantities)
     if (std::memcmp(&(st.events.*e.member), &(r.events.*e.member), sizeof(double)) != 0)
       refuse(stated("attribute", e.name, st.events.*e.member) + " " + e.units + " differs from the result's " +
              number(r.events.*e.member));
