@@ -363,12 +363,22 @@ PYBIND11_MODULE(_core, m) {
   m.def(
       "save",
       [](const std::filesystem::path& path, const py::dict& result) {
-        chute::write_result(path.string(), from_dict(result));
+        const chute::Result r = from_dict(result);
+        py::gil_scoped_release released;  // other threads run while the file is written (in a child process)
+        chute::write_result(path.string(), r);
       },
       py::arg("path"), py::arg("result"), "Write a result dict to HDF5 (atomically, the chute_sim layout).");
   m.def(
-      "load", [](const std::filesystem::path& path) { return to_dict(chute::read_result(path.string())); },
-      py::arg("path"), "Read a result file written by chute_sim or save().");
+      "load",
+      [](const std::filesystem::path& path) {
+        chute::Result r;
+        {
+          py::gil_scoped_release released;  // other threads run while the file is read (in a child process)
+          r = chute::read_result(path.string());
+        }
+        return to_dict(r);
+      },
+      py::arg("path"), "Read a result file written by chute_sim or save(), once, in a child process.");
   m.def(
       "check_writable", [](const std::filesystem::path& path) { chute::check_writable(path.string()); },
       py::arg("path"), "Raise OutputError unless a file can be created at path.");

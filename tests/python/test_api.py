@@ -252,6 +252,32 @@ def test_an_earlier_checkpoint_continues_with_deposit_lengths(tmp_path):
     assert list(chute.load(tmp_path / "out.h5").series) == list(SERIES_COLUMNS)
 
 
+def test_load_and_save_let_other_threads_run(tmp_path):
+    """The file is read and written (in a child process) with the GIL released: a thread waiting for it
+    runs during the call. With a switch interval of 10 s it could not otherwise run before the call ends."""
+    r = chute.run(chute.Scenario.default().with_values({"numerics.cells": 200, "output.t_end": 0.5}))
+    r.save(tmp_path / "out.h5")
+    ran = []
+    interval = sys.getswitchinterval()
+    try:
+        sys.setswitchinterval(10.0)
+        for call_it in (lambda: chute.load(tmp_path / "out.h5"), lambda: r.save(tmp_path / "again.h5")):
+            ran.clear()
+            go = threading.Event()
+            waiting = threading.Thread(target=lambda: (go.wait(), ran.append(time.monotonic())))
+            waiting.start()
+            time.sleep(0.1)  # the thread waits for go
+            go.set()  # now it wants the GIL, which this thread keeps for 10 s unless the call releases it
+            before = time.monotonic()
+            call_it()
+            after = time.monotonic()
+            waiting.join()
+            assert ran and before <= ran[0] <= after  # it ran during the call
+    finally:
+        sys.setswitchinterval(interval)
+    assert chute.load(tmp_path / "again.h5").steps == r.steps
+
+
 # --- deposit_length: a deposit's length without a jump or a wall ---
 
 def gentle(scale=1.0):

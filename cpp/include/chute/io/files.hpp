@@ -24,6 +24,7 @@
 #include <functional>
 #include <random>
 #include <string>
+#include <vector>
 
 namespace chute {
 
@@ -218,7 +219,11 @@ inline ChildOutcome in_child(const std::function<void(int)>& work, double second
   ChildOutcome out;
   out.ran = true;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  for (char buf[4096];;) {  // until the child closes the pipe (it ended), or the deadline
+#ifdef F_SETPIPE_SZ
+  ::fcntl(fds[0], F_SETPIPE_SZ, 1 << 20);  // a result of many MB crosses in fewer turns of the two processes
+#endif
+  std::vector<char> buf(std::size_t(1) << 16);
+  for (;;) {  // until the child closes the pipe (it ended), or the deadline
     if (seconds > 0) {
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
       if (left.count() <= 0) {
@@ -229,10 +234,10 @@ inline ChildOutcome in_child(const std::function<void(int)>& work, double second
       pollfd p{fds[0], POLLIN, 0};
       if (::poll(&p, 1, int(std::min<long long>(left.count(), 1000))) <= 0) continue;
     }
-    const ssize_t n = ::read(fds[0], buf, sizeof buf);
+    const ssize_t n = ::read(fds[0], buf.data(), buf.size());
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) break;
-    out.text.append(buf, std::size_t(n));
+    out.text.append(buf.data(), std::size_t(n));
   }
   ::close(fds[0]);
   int status = 0;
