@@ -8,6 +8,8 @@
     chute study [NAME ...] [-o DIR] [--fast] [--workers N] [--results]   (chute study --list: the studies)
     chute paper [-o DIR] [--fast] [--workers N]   every study, its figure, the paper's claims checked
     chute keys [KEY ...]                          the scenario keys (as chute_sim keys)
+    chute sweep SCENARIO --vary KEY=A:B:N|V1,V2,... [--vary ...] -o SWEEP.nc [--kind lhs --n N --seed S]
+                [--on-error nan] [--threads N] [--scheduler ADDRESS] [--fields]   a sweep into one Dataset
     chute bench [--tiny] [--repeat N] [--markdown FILE] [--figure PNG]   speed, memory, numpy and PyClaw
 
 -o/--output names what a command writes: a file (run, plot, animate: required), or a folder (study,
@@ -378,6 +380,13 @@ def parser() -> argparse.ArgumentParser:
     k = sub.add_parser("keys", help="the scenario keys: default, unit, allowed values, meaning (as chute_sim keys)")
     k.add_argument("keys", nargs="*", metavar="KEY", help="dotted keys to describe (default: every key, as a Markdown table)")
     k.set_defaults(func=_keys)
+
+    from . import ensembles
+
+    w = sub.add_parser("sweep", help="run a sweep of scenario keys (product, Latin hypercube, random) into one "
+                                     "Dataset (netCDF-4), here or on a Dask cluster")
+    ensembles.add_arguments(w)
+    w.set_defaults(func=ensembles.command)
 
     from .bench import add_arguments
 

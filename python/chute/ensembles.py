@@ -1,0 +1,616 @@
+"""Parameter sweeps: many variants of one scenario, run in parallel, gathered in one xarray Dataset.
+
+A sweep varies scenario keys over a design: the Cartesian product of given values, or ``n`` points of a
+Latin hypercube or of plain random sampling within bounds (or of distributions: :func:`ensemble`).
+Every member is the base scenario with its values applied (:meth:`Scenario.with_values`), run to its
+t_end; the Dataset holds each member's diagnostics (:data:`DIAGNOSTICS`), the series
+:data:`SERIES` on the base scenario's series times, optionally the snapshots, and a ``message`` that
+is empty for a member that ran to its end. Members run on this machine's cores (threads: the time loop
+runs without the GIL) or on a Dask cluster (``client=``); the result is the same bits either way, in
+any order, for any number of workers.
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import math
+import os
+import secrets
+import threading
+import time as _time
+from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
+from dataclasses import dataclass
+from typing import Any, Callable, Mapping, Sequence
+
+import numpy as np
+
+from . import _core
+from .results import EVENTS
+from .run import run
+from .scenario import Scenario, ScenarioError
+
+__all__ = ["Design", "design", "sweep", "ensemble", "DIAGNOSTICS", "SERIES", "SweepError"]
+
+# name -> (units, meaning): one number per member
+DIAGNOSTICS = {
+    "impact_time": ("s", "first time the front reaches the downstream end"),
+    "impact_velocity": ("m s-1", "mean velocity of the last 5 % of the channel at impact"),
+    "stop_time": ("s", "from then on the gate is closed and every cell deeper than output.rest_ratio H at rest"),
+    "h_wall": ("m", "depth next to the downstream end at t_end"),
+    "support": ("m", "the deposit's extent from the downstream end at t_end"),
+    "deposit_length": ("m", "bed length under the deposit at rest at t_end"),
+    "deposited": ("m3", "volume at rest at t_end"),
+    "released": ("m3", "volume released through the gate by t_end"),
+    "u_max": ("m s-1", "largest velocity of the flow over the run"),
+    "wall_force_max": ("N m-1", "largest force on the downstream wall per metre of width over the run"),
+    "mass_error": ("1", "relative mass balance error at t_end"),
+}
+# the series kept for every member, on the base scenario's series times (linear interpolation)
+SERIES = ("shock", "front", "h_wall", "u_max", "wall_force")
+
+
+class SweepError(ValueError):
+    """A sweep that cannot run as given (a bad design, a member's fault with on_error="raise", an output
+    file that is not this sweep's)."""
+
+
+@dataclass(frozen=True)
+class Design:
+    """The members of a sweep: ``keys`` (scenario keys), ``values`` (one tuple of values a member, in the
+    order of ``keys``), ``shape`` (the product's shape, or ``(n,)`` for sampled designs), ``kind``
+    ("product", "lhs", "random") and ``seed`` (None for a product)."""
+
+    keys: tuple[str, ...]
+    values: tuple[tuple[Any, ...], ...]
+    shape: tuple[int, ...]
+    kind: str
+    seed: int | None = None
+    axes: tuple[tuple[Any, ...], ...] = ()  # product: the values of each key
+
+    def member(self, k: int) -> dict[str, Any]:
+        """Member k as {key: value}."""
+        return dict(zip(self.keys, self.values[k]))
+
+    def __len__(self) -> int:
+        return len(self.values)
+
+    def fingerprint(self) -> str:
+        """A text that is equal for equal designs (kept in the output file, to resume only the same sweep)."""
+        return json.dumps({"keys": self.keys, "values": self.values, "kind": self.kind, "seed": self.seed},
+                          default=float)
+
+
+def _scalar(value: Any, key: str) -> Any:
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    if isinstance(value, (int, np.integer)):
+        return int(value)
+    if isinstance(value, (float, np.floating)):
+        if not math.isfinite(value):
+            raise SweepError(f"sweep {key}: {value} is not a finite number")
+        return float(value)
+    if isinstance(value, str):
+        return value
+    raise SweepError(f"sweep {key}: a value must be a number, a bool or a string, got {type(value).__name__}")
+
+
+def _keys(parameters: Mapping[str, Any]) -> tuple[str, ...]:
+    if not isinstance(parameters, Mapping) or not parameters:
+        raise SweepError("the parameters to vary must be a non-empty mapping {'section.key': values}")
+    known = set(_core.scenario_keys())
+    for key in parameters:
+        if not isinstance(key, str) or key not in known:
+            raise SweepError(f"sweep {key!r}: not a scenario key (chute.keys() lists them)")
+    return tuple(parameters)
+
+
+def design(parameters: Mapping[str, Any], kind: str = "product", n: int | None = None,
+           seed: int | None = None) -> Design:
+    """The members of a sweep.
+
+    ``kind="product"``: ``parameters`` maps each key to a sequence of values; every combination is a
+    member, the last key varying fastest. ``"lhs"`` (Latin hypercube, scipy) and ``"random"``: ``n``
+    members, ``parameters`` maps each key to bounds ``(low, high)`` or to a distribution with a ``ppf``
+    (scipy.stats), ``seed`` an integer (required: the same seed gives the same members).
+    """
+    keys = _keys(parameters)
+    if kind == "product":
+        if n is not None or seed is not None:
+            raise SweepError("a product design takes neither n nor seed (they are for kind='lhs' or 'random')")
+        axes = []
+        for key in keys:
+            values = parameters[key]
+            if isinstance(values, (str, bytes)) or not isinstance(values, Sequence) and not isinstance(values, np.ndarray):
+                raise SweepError(f"sweep {key}: give a sequence of values, got {type(values).__name__}")
+            values = tuple(_scalar(v, key) for v in np.asarray(values, dtype=object).ravel())
+            if not values:
+                raise SweepError(f"sweep {key}: no values given")
+            if len(set(values)) != len(values):
+                raise SweepError(f"sweep {key}: a value is given twice")
+            axes.append(values)
+        members = tuple(itertools.product(*axes))
+        return Design(keys, members, tuple(len(a) for a in axes), kind, None, tuple(axes))
+    if kind not in ("lhs", "random"):
+        raise SweepError(f"sweep design {kind!r}: allowed 'product', 'lhs', 'random'")
+    if not isinstance(n, (int, np.integer)) or isinstance(n, bool) or n < 1:
+        raise SweepError(f"a {kind} design needs n, a positive integer number of members, got {n!r}")
+    if not isinstance(seed, (int, np.integer)) or isinstance(seed, bool) or seed < 0:
+        raise SweepError(f"a {kind} design needs seed, a non-negative integer (the same seed, the same members), "
+                         f"got {seed!r}")
+    quantiles = _unit_samples(kind, len(keys), int(n), int(seed))
+    columns = [_from_quantiles(parameters[key], quantiles[:, j], key) for j, key in enumerate(keys)]
+    members = tuple(tuple(float(c[i]) for c in columns) for i in range(int(n)))
+    return Design(keys, members, (int(n),), kind, int(seed))
+
+
+def _unit_samples(kind: str, dims: int, n: int, seed: int) -> np.ndarray:
+    """n points in the unit cube [0, 1)^dims."""
+    if kind == "random":
+        return np.random.default_rng(seed).random((n, dims))
+    try:
+        from scipy.stats import qmc
+    except ImportError:
+        raise ImportError("a Latin hypercube design needs scipy: pip install chute[sweep]") from None
+    return qmc.LatinHypercube(d=dims, seed=np.random.default_rng(seed)).random(n)
+
+
+def _from_quantiles(spec: Any, q: np.ndarray, key: str) -> np.ndarray:
+    if hasattr(spec, "ppf"):
+        values = np.asarray(spec.ppf(q), dtype=float)
+    else:
+        try:
+            low, high = (float(v) for v in spec)
+        except (TypeError, ValueError):
+            raise SweepError(f"sweep {key}: a sampled design takes bounds (low, high) or a distribution with "
+                             f"ppf (scipy.stats), got {spec!r}") from None
+        if not (math.isfinite(low) and math.isfinite(high) and low < high):
+            raise SweepError(f"sweep {key}: bounds ({low}, {high}) must be finite with low < high")
+        values = low + q * (high - low)
+    if not np.all(np.isfinite(values)):
+        raise SweepError(f"sweep {key}: the distribution gave a value that is not finite")
+    return values
+
+
+# --- one member -----------------------------------------------------------------------------------------
+
+def _series_times(scenario: Scenario) -> np.ndarray:
+    """The nominal series times of a scenario: 0, every output.series_interval, and t_end."""
+    t_end, every = scenario.get("output.t_end"), scenario.get("output.series_interval")
+    times = np.arange(0.0, t_end, every) if every > 0 else np.array([0.0])
+    return np.append(times, t_end) if times[-1] < t_end else times
+
+
+def _outcome(result, times: np.ndarray, fields: bool) -> dict:
+    s = result.series
+    summary = result.summary()
+    out = {name: float(summary[name]) for name in DIAGNOSTICS if name in summary}
+    force = np.asarray(s["wall_force"], dtype=float)
+    out["wall_force_max"] = float(np.nanmax(force)) if force.size and np.isfinite(force).any() else math.nan
+    t = np.asarray(s["time"], dtype=float)
+    out["series"] = {name: np.interp(times, t, np.asarray(s[name], dtype=float), left=np.nan, right=np.nan)
+                     for name in SERIES}
+    if fields:
+        out["h"], out["u"] = np.array(result.h), np.array(result.u)
+        out["x"], out["time"] = np.array(result.x), np.array(result.time)
+    out["message"] = "" if result.complete else result.message
+    return out
+
+
+def _failed(message: str) -> dict:
+    return {"message": message}
+
+
+def run_member(base: Scenario, values: Mapping[str, Any], times: np.ndarray, fields: bool,
+               stop: threading.Event | None = None) -> dict:
+    """Runs one member; returns its diagnostics, series and message (a fault or an inadmissible scenario
+    is returned as a message, not raised)."""
+    try:
+        scenario = base.with_values(values)
+    except ScenarioError as e:
+        return _failed(str(e))
+
+    def report(t, t_end, steps):
+        if stop is not None and stop.is_set():
+            raise KeyboardInterrupt("sweep stopped")
+    result = run(scenario, progress=report)
+    return _outcome(result, times, fields)
+
+
+def _member_task(base_toml: str, values: Mapping[str, Any], times: np.ndarray, fields: bool) -> dict:
+    """For Dask workers: the base scenario travels as its normalized TOML."""
+    return run_member(Scenario.from_text(base_toml, "<sweep base>"), values, times, fields)
+
+
+# --- the sweep ------------------------------------------------------------------------------------------
+
+def _base(base: Scenario | str | os.PathLike) -> Scenario:
+    if isinstance(base, Scenario):
+        return base
+    if isinstance(base, (str, os.PathLike)):
+        return Scenario.from_toml(base)
+    raise SweepError(f"the base scenario must be a chute.Scenario or a TOML file, got {type(base).__name__}")
+
+
+def sweep(base: Scenario | str | os.PathLike, parameters: Mapping[str, Any] | Design, *, kind: str = "product",
+          n: int | None = None, seed: int | None = None, fields: bool = False,
+          output: str | os.PathLike | None = None, client: Any = None, threads: int | None = None,
+          on_error: str = "raise", progress: bool = False, save_interval: float = 60.0):
+    """Runs every member of a sweep of ``base`` and returns an ``xarray.Dataset``.
+
+    ``parameters`` and ``kind``, ``n``, ``seed``: as :func:`design` (or a :class:`Design`). The Dataset's
+    dimensions are the swept keys (a product) or ``member`` (sampled designs, with each key a coordinate
+    along it); it holds every :data:`DIAGNOSTICS` quantity, the :data:`SERIES` on dimension
+    ``series_time`` (the base scenario's nominal series times: 0, every output.series_interval, t_end),
+    with ``fields=True`` the snapshots h and u (dims time, x: every member must have the same snapshot
+    times and cells), and ``message``: empty for a member that ran to its end, else why not.
+
+    ``client``: a ``dask.distributed.Client`` to run the members on (``pip install chute[distributed]``);
+    without it they run on ``threads`` threads here (default: every core). ``on_error="raise"`` stops the
+    sweep at the first member that cannot run (an inadmissible combination of values, a numerical fault),
+    naming it; ``"nan"`` records its message and NaN and goes on. ``output``: an HDF5/netCDF file the
+    Dataset is written to, every ``save_interval`` seconds of wall time, on Ctrl-C and at the end; rerun
+    with the same file, the members already in it are not run again (the file must hold this very sweep).
+    ``progress=True``: a progress bar over the members (tqdm).
+    """
+    base = _base(base)
+    plan = parameters if isinstance(parameters, Design) else design(parameters, kind, n, seed)
+    if on_error not in ("raise", "nan"):
+        raise SweepError(f"on_error must be 'raise' or 'nan', got {on_error!r}")
+    if threads is not None and (not isinstance(threads, int) or isinstance(threads, bool) or threads < 1):
+        raise SweepError(f"threads must be a positive integer, got {threads!r}")
+    if not isinstance(fields, bool):
+        raise SweepError(f"fields must be True or False, got {fields!r}")
+    store = _Store(base, plan, _series_times(base), fields, output)
+    todo = [k for k in range(len(plan)) if not store.done[k]]
+    failed_before = [k for k in range(len(plan)) if store.done[k] and store.message[k]]
+    if failed_before and on_error == "raise":
+        k = failed_before[0]
+        raise SweepError(f"sweep member {k} ({_described(plan.member(k))}) could not run, as {output} records: "
+                         f"{store.message[k]} (on_error='nan' keeps it and goes on)")
+    bar = _progress(progress, len(plan), len(plan) - len(todo))
+    failure = None
+    try:
+        for k, outcome in _execute(base, plan, todo, store.times, fields, client, threads):
+            store.put(k, outcome)
+            if bar is not None:
+                bar.update(1)
+            if outcome["message"] and on_error == "raise":
+                failure = SweepError(f"sweep member {k} ({_described(plan.member(k))}): {outcome['message']} "
+                                     "(on_error='nan' records it and goes on)")
+                break
+            store.save_if_due(save_interval)
+    finally:
+        if bar is not None:
+            bar.close()
+        store.save()
+    if failure is not None:
+        raise failure
+    return store.dataset()
+
+
+def _described(values: Mapping[str, Any]) -> str:
+    return ", ".join(f"{k} = {v!r}" for k, v in values.items())
+
+
+def _progress(progress: bool, total: int, done: int):
+    if not isinstance(progress, bool):
+        raise SweepError(f"progress must be True or False, got {progress!r}")
+    if not progress:
+        return None
+    try:
+        from tqdm.auto import tqdm
+    except ImportError:
+        raise ImportError("sweep(progress=True) needs tqdm: pip install chute[progress]") from None
+    return tqdm(total=total, initial=done, unit="member", desc="sweep")
+
+
+def _execute(base: Scenario, plan: Design, todo: list[int], times: np.ndarray, fields: bool, client: Any,
+             threads: int | None):
+    """Yields (member, outcome) as members finish, in any order; on an exception in the caller (Ctrl-C,
+    a failed member with on_error='raise') the members still running are stopped."""
+    if not todo:
+        return
+    if client is not None:
+        yield from _execute_dask(base, plan, todo, times, fields, client)
+        return
+    stop = threading.Event()
+    with ThreadPoolExecutor(max_workers=threads or os.cpu_count() or 1) as pool:
+        futures = {pool.submit(run_member, base, plan.member(k), times, fields, stop): k for k in todo}
+        try:
+            pending = set(futures)
+            while pending:
+                finished, pending = wait(pending, timeout=0.2, return_when=FIRST_COMPLETED)
+                for f in sorted(finished, key=lambda f: f.exception() is not None):  # the finished ones first
+                    yield futures[f], f.result()
+        finally:
+            stop.set()
+            for f in futures:
+                f.cancel()
+
+
+def _execute_dask(base: Scenario, plan: Design, todo: list[int], times: np.ndarray, fields: bool, client: Any):
+    try:
+        from distributed import as_completed
+    except ImportError:
+        raise ImportError("sweep(client=...) needs dask.distributed: pip install chute[distributed]") from None
+    futures = {client.submit(_member_task, base.toml, plan.member(k), times, fields, pure=False): k for k in todo}
+    try:
+        for f in as_completed(list(futures)):
+            yield futures[f], f.result()
+    finally:
+        client.cancel(list(futures))
+
+
+class _Store:
+    """The sweep's arrays, filled as members finish; read from and written to the output file."""
+
+    def __init__(self, base: Scenario, plan: Design, times: np.ndarray, fields: bool, output):
+        self.base, self.plan, self.times, self.fields = base, plan, times, fields
+        size = len(plan)
+        self.values = {name: np.full(size, np.nan) for name in DIAGNOSTICS}
+        self.series = {name: np.full((size, times.size), np.nan) for name in SERIES}
+        self.message = np.full(size, "not run", dtype=object)
+        self.done = np.zeros(size, dtype=bool)
+        self.h = self.u = self.snapshot_times = self.x = None
+        self.path = None if output is None else os.fspath(output)
+        self.created = False  # whether this sweep created the file at path
+        self.saved_at = _time.monotonic()
+        self.changed = False
+        if self.path is not None:
+            self._check_target()
+
+    # --- members ---
+    def put(self, k: int, outcome: dict) -> None:
+        self.message[k] = outcome["message"]
+        self.done[k] = True
+        self.changed = True
+        if outcome["message"]:
+            return  # NaN stays
+        for name in DIAGNOSTICS:
+            self.values[name][k] = outcome[name]
+        for name in SERIES:
+            self.series[name][k] = outcome["series"][name]
+        if self.fields:
+            self._put_fields(k, outcome)
+
+    def _put_fields(self, k: int, outcome: dict) -> None:
+        h, u = outcome["h"], outcome["u"]
+        if self.h is None:
+            self.h = np.full((len(self.plan),) + h.shape, np.nan)
+            self.u = np.full_like(self.h, np.nan)
+            self.x, self.snapshot_times = outcome["x"], outcome["time"]
+        if h.shape != self.h.shape[1:] or not np.array_equal(outcome["time"], self.snapshot_times):
+            raise SweepError(f"fields=True needs the same snapshots and cells in every member; member {k} "
+                             f"({_described(self.plan.member(k))}) has {h.shape}, others {self.h.shape[1:]}")
+        self.h[k], self.u[k] = h, u
+
+    # --- the Dataset ---
+    def dataset(self):
+        try:
+            import xarray as xr
+        except ImportError:
+            raise ImportError("chute.sweep needs xarray: pip install chute[sweep]") from None
+        plan = self.plan
+        if plan.kind == "product":
+            dims = plan.keys
+            coords = {key: (key, list(axis)) for key, axis in zip(plan.keys, plan.axes)}
+        else:
+            dims = ("member",)
+            coords = {"member": ("member", np.arange(len(plan)))}
+            coords.update({key: ("member", [v[j] for v in plan.values]) for j, key in enumerate(plan.keys)})
+        coords["series_time"] = ("series_time", self.times, {"units": "s", "long_name": "series time"})
+        shape = plan.shape
+
+        def var(a, extra=()):
+            return a.reshape(shape + a.shape[1:]), dims + extra
+
+        data = {}
+        for name, (units, meaning) in DIAGNOSTICS.items():
+            a, d = var(self.values[name])
+            data[name] = (d, a, {"units": units, "long_name": meaning})
+        for name in SERIES:
+            a, d = var(self.series[name], ("series_time",))
+            data[f"{name}_series"] = (d, a, {"long_name": f"series {name} on the base scenario's series times"})
+        a, d = var(self.message.astype(str))
+        data["message"] = (d, a, {"long_name": "empty if the member ran to its end, else why not"})
+        a, d = var(self.done.astype(np.int8))
+        data["done"] = (d, a, {"long_name": "1 where the member has been run"})
+        if self.h is not None:
+            a, d = var(self.h, ("time", "x"))
+            data["h"] = (d, a, {"units": "m", "long_name": "bed-normal flow depth"})
+            a, d = var(self.u, ("time", "x"))
+            data["u"] = (d, a, {"units": "m s-1", "long_name": "depth-averaged velocity"})
+            coords["x"] = ("x", self.x, {"units": "m", "long_name": "cell centre, along the bed from the gate"})
+            coords["time"] = ("time", self.snapshot_times, {"units": "s", "long_name": "snapshot time"})
+        attrs = {"chute_sweep": plan.fingerprint(), "scenario": self.base.toml, "kind": plan.kind,
+                 "fields": int(self.fields), "chute_version": _core.version}
+        if plan.seed is not None:
+            attrs["seed"] = plan.seed
+        return xr.Dataset(data, coords, attrs)
+
+    # --- the file ---
+    def _check_target(self) -> None:
+        path = self.path
+        if not path:
+            raise SweepError("cannot write '': the output name is empty")
+        if os.path.islink(path):
+            raise SweepError(f"cannot write '{path}': it is a symbolic link; give the file itself")
+        if os.path.exists(path):
+            if not os.path.isfile(path):
+                raise SweepError(f"cannot write '{path}': it is not a regular file")
+            self._resume()
+        else:
+            folder = os.path.dirname(os.path.abspath(path))
+            if not os.path.isdir(folder) or not os.access(folder, os.W_OK):
+                raise SweepError(f"cannot write '{path}': its folder is missing or not writable")
+
+    def _resume(self) -> None:
+        import xarray as xr
+        try:
+            old = xr.load_dataset(self.path, engine="h5netcdf")
+        except Exception as e:  # anything that is not a readable netCDF/HDF5 file
+            raise SweepError(f"'{self.path}' exists and is not a sweep output ({type(e).__name__}); it is left "
+                             "alone: choose another output name") from None
+        if (old.attrs.get("chute_sweep") != self.plan.fingerprint() or old.attrs.get("scenario") != self.base.toml
+                or int(old.attrs.get("fields", -1)) != int(self.fields)):
+            raise SweepError(f"'{self.path}' holds another sweep (other base scenario, members or fields); it is "
+                             "left alone: choose another output name")
+        flat = {name: np.asarray(old[name].values).reshape(len(self.plan), *old[name].shape[len(self.plan.shape):])
+                for name in old.data_vars}
+        self.done = flat["done"].astype(bool)
+        self.message = flat["message"].astype(object)
+        for name in DIAGNOSTICS:
+            self.values[name] = flat[name].astype(float)
+        for name in SERIES:
+            self.series[name] = flat[f"{name}_series"].astype(float)
+        if "h" in flat:
+            self.h, self.u = flat["h"], flat["u"]
+            self.x, self.snapshot_times = np.asarray(old["x"].values), np.asarray(old["time"].values)
+        self.created = True  # this sweep's own file: it may be continued in place
+
+    def save_if_due(self, interval: float) -> None:
+        if self.changed and _time.monotonic() - self.saved_at >= interval:
+            self.save()
+
+    def save(self) -> None:
+        if self.path is None or not self.changed:
+            return
+        if not self.created and os.path.lexists(self.path):
+            raise SweepError(f"cannot write '{self.path}': a file of that name appeared during the sweep; it is "
+                             "left alone")
+        temporary = f"{self.path}.tmp-{secrets.token_hex(4)}"
+        try:
+            self.dataset().to_netcdf(temporary, engine="h5netcdf")
+            os.replace(temporary, self.path)
+        except OSError as e:
+            raise SweepError(f"cannot write '{self.path}': {e.strerror or e}") from None
+        finally:
+            if os.path.exists(temporary):
+                os.remove(temporary)
+        self.created, self.changed, self.saved_at = True, False, _time.monotonic()
+
+
+def ensemble(base: Scenario | str | os.PathLike, distributions: Mapping[str, Any], n: int, seed: int, *,
+             kind: str = "lhs", **options):
+    """A sampled sweep whose members are drawn from ``distributions`` (scipy.stats frozen distributions,
+    or bounds (low, high) for uniform): a Latin hypercube by default. Returns the Dataset of
+    :func:`sweep`; :func:`exceedance` turns a diagnostic into its exceedance curve."""
+    return sweep(base, design(distributions, kind, n, seed), **options)
+
+
+def exceedance(values, levels=None) -> tuple[np.ndarray, np.ndarray]:
+    """The exceedance curve of an ensemble's diagnostic: (levels, P(value > level)), over the members
+    whose value is finite. ``levels`` default to the sorted finite values."""
+    v = np.asarray(values, dtype=float).ravel()
+    v = v[np.isfinite(v)]
+    if v.size == 0:
+        raise SweepError("no member has a finite value")
+    levels = np.sort(v) if levels is None else np.asarray(levels, dtype=float)
+    return levels, (v[None, :] > levels[:, None]).mean(axis=1)
+
+
+# --- the command line: chute sweep ----------------------------------------------------------------------
+
+def parse_vary(text: str, kind: str) -> tuple[str, Any]:
+    """``KEY=SPEC`` of ``chute sweep --vary``: ``A:B:N`` (N values from A to B), ``V1,V2,...`` (TOML values;
+    a bare word is a string) for a product; ``A:B`` (bounds) for a sampled design."""
+    key, sep, spec = text.partition("=")
+    key, spec = key.strip(), spec.strip()
+    if not sep or not key or not spec:
+        raise SweepError(f"--vary {text!r}: give KEY=A:B:N, KEY=V1,V2,... or (sampled designs) KEY=A:B")
+    parts = spec.split(":")
+    if kind != "product":
+        if len(parts) != 2:
+            raise SweepError(f"--vary {key}: a {kind} design takes bounds A:B, got {spec!r}")
+        return key, tuple(_number(p, key) for p in parts)
+    if len(parts) == 3:
+        low, high = _number(parts[0], key), _number(parts[1], key)
+        try:
+            count = int(parts[2])
+        except ValueError:
+            count = 0
+        if count < 2:
+            raise SweepError(f"--vary {key}: A:B:N needs N, a whole number of values of at least 2, got {parts[2]!r}")
+        return key, list(np.linspace(low, high, count))
+    if len(parts) != 1:
+        raise SweepError(f"--vary {key}: give A:B:N or V1,V2,..., got {spec!r}")
+    return key, [_value(v.strip(), key) for v in spec.split(",")]
+
+
+def _number(text: str, key: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise SweepError(f"--vary {key}: {text!r} is not a number") from None
+    if not math.isfinite(value):
+        raise SweepError(f"--vary {key}: {text!r} is not a finite number")
+    return value
+
+
+def _value(text: str, key: str) -> Any:
+    try:
+        import tomllib
+    except ImportError:  # Python < 3.11
+        import tomli as tomllib
+    if not text:
+        raise SweepError(f"--vary {key}: an empty value")
+    try:
+        return tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text  # a bare word: a string (numerics.limiter=minmod,superbee)
+
+
+def add_arguments(p) -> None:
+    """The arguments of ``chute sweep``."""
+    p.add_argument("scenario", help="the base scenario (TOML)")
+    p.add_argument("--vary", action="append", default=[], metavar="KEY=SPEC", required=True,
+                   help="a key and its values: A:B:N (N values from A to B) or V1,V2,... (TOML values; bare words "
+                        "are strings); with --kind lhs or random, bounds A:B. Repeatable")
+    p.add_argument("-o", "--output", required=True, help="the sweep's Dataset (netCDF-4/HDF5); rerun with the same "
+                   "file to finish an interrupted sweep")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a key of the base scenario (TOML value); repeatable")
+    p.add_argument("--kind", choices=("product", "lhs", "random"), default="product",
+                   help="every combination (default), a Latin hypercube or random sampling of --n members")
+    p.add_argument("--n", type=int, help="members of a sampled design")
+    p.add_argument("--seed", type=int, help="seed of a sampled design")
+    p.add_argument("--fields", action="store_true", help="keep every member's snapshots h and u")
+    p.add_argument("--threads", type=int, help="members run at once here (default: every core)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="run the members on the Dask scheduler at ADDRESS")
+    p.add_argument("--on-error", choices=("raise", "nan"), default="raise",
+                   help="raise: stop at the first member that cannot run (default); nan: record it and go on")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress bar or summary")
+
+
+def command(args) -> int:
+    """``chute sweep``: exit 0 when every member ran, 1 when a member or the output failed, 2 when the command
+    line or the base scenario is wrong."""
+    import sys
+    try:
+        parameters = dict(parse_vary(v, args.kind) for v in args.vary)
+        if len(parameters) != len(args.vary):
+            raise SweepError("--vary names a key twice")
+        base = Scenario.from_toml(args.scenario, args.set)
+        plan = design(parameters, args.kind, args.n, args.seed)
+    except (SweepError, ScenarioError) as e:
+        print(f"chute: {e}", file=sys.stderr)
+        return 2
+    client = None
+    if args.scheduler:
+        try:
+            from distributed import Client
+        except ImportError:
+            print("chute: --scheduler needs dask.distributed: pip install chute[distributed]", file=sys.stderr)
+            return 2
+        client = Client(args.scheduler)
+    try:
+        ds = sweep(base, plan, output=args.output, client=client, threads=args.threads, on_error=args.on_error,
+                   fields=args.fields, progress=not args.quiet)
+    finally:
+        if client is not None:
+            client.close()
+    failed = int((ds["message"].values != "").sum())
+    if not args.quiet:
+        print(f"chute: wrote {args.output}: {len(plan)} members, {failed} could not run")
+    return 1 if failed else 0
