@@ -18,9 +18,10 @@ from . import plot
 from .results import Result, Series, load
 from .run import resume, run
 from .scenario import KeyInfo, Scenario, keys
+from .calibration import calibrate
 from .ensembles import design, ensemble, sweep
 
 __all__ = [
     "Scenario", "Result", "Series", "run", "resume", "load", "plot", "ScenarioError", "OutputError", "KeyInfo",
-    "keys", "earth_pressure_coefficients", "limiter_names", "scenario_keys", "__version__", "sweep", "ensemble", "design",
+    "keys", "earth_pressure_coefficients", "limiter_names", "scenario_keys", "__version__", "sweep", "ensemble", "design", "calibrate",
 ]

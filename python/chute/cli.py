@@ -10,6 +10,7 @@
     chute keys [KEY ...]                          the scenario keys (as chute_sim keys)
     chute sweep SCENARIO --vary KEY=A:B:N|V1,V2,... [--vary ...] -o SWEEP.nc [--kind lhs --n N --seed S]
                 [--on-error nan] [--threads N] [--scheduler ADDRESS] [--fields]   a sweep into one Dataset
+    chute calibrate OBS.csv --scenario S.toml --fit KEY=LOW:HIGH [--fit ...] [--time T] [--plot FIG]
     chute bench [--tiny] [--repeat N] [--markdown FILE] [--figure PNG]   speed, memory, numpy and PyClaw
 
 -o/--output names what a command writes: a file (run, plot, animate: required), or a folder (study,
@@ -387,6 +388,12 @@ def parser() -> argparse.ArgumentParser:
                                      "Dataset (netCDF-4), here or on a Dask cluster")
     ensembles.add_arguments(w)
     w.set_defaults(func=ensembles.command)
+
+    from . import calibration
+
+    c = sub.add_parser("calibrate", help="fit scenario keys to observations (a profile or series, CSV) by least squares")
+    calibration.add_arguments(c)
+    c.set_defaults(func=calibration.command)
 
     from .bench import add_arguments
 
