@@ -4,6 +4,8 @@
 //   chute_sim check SCENARIO.toml [--set key=value ...] [--print]
 //   chute_sim bench [SCENARIO.toml] [--set key=value ...] [--repeat N]
 //   chute_sim keys [KEY ...]
+//   chute_sim sweep SWEEP.toml --member K -o DIR [--quiet]   (one member of a sweep file: DIR/member-K.h5)
+//   chute_sim sweep SWEEP.toml --count                       (how many members it has)
 // Exit status: 0 success, 1 the run or the output failed, 2 the command line or the scenario is wrong;
 // on SIGINT, SIGTERM or SIGHUP the output so far is written (complete = 0, restartable) and the process
 // then ends by the same signal, as the shell expects.
@@ -25,6 +27,7 @@
 #include "chute/chute.hpp"
 #include "chute/io/hdf5.hpp"
 #include "chute/io/scenario_toml.hpp"
+#include "chute/io/sweep_toml.hpp"
 #include "chute/progress.hpp"
 
 namespace {
@@ -234,6 +237,38 @@ int bench(const std::string& path, const std::vector<std::string>& overrides, in
 
 }  // namespace
 
+/// DIR/member-K.h5, K zero-padded to the digits of the last member so that the files sort in order.
+std::string member_file(const std::string& dir, std::size_t k, std::size_t members) {
+  const std::size_t width = std::to_string(members - 1).size();
+  std::string index = std::to_string(k);
+  index.insert(0, width - index.size(), '0');
+  return (std::filesystem::path(dir) / ("member-" + index + ".h5")).string();
+}
+
+/// One member of a sweep file (chute/io/sweep_toml.hpp), run as `chute_sim run` runs a scenario, into
+/// DIR/member-K.h5 (DIR is made if missing); `chute gather` assembles the members' files.
+int sweep(const std::string& path, long long member, bool count, const std::string& dir, bool quiet) {
+  const chute::SweepPlan plan = chute::read_sweep(path);
+  if (count) {
+    std::cout << plan.members.size() << "\n";
+    return 0;
+  }
+  if (member < 0) throw CLI::RequiredError("--member (or --count)");
+  if (dir.empty()) throw CLI::RequiredError("-o,--output (the folder for the members' files)");
+  const auto k = static_cast<std::size_t>(member);
+  chute::sweep_member(plan, k);  // the member's own errors, naming the sweep file and the member
+  std::error_code error;
+  std::filesystem::create_directory(dir, error);  // several members may start at once: EEXIST is no error
+  if (!std::filesystem::is_directory(dir))
+    throw std::runtime_error("cannot write into '" + dir + "': " + (error ? error.message() : "it is not a folder"));
+  RunOptions o;
+  o.scenario = plan.scenario;
+  o.out = member_file(dir, k, plan.members.size());
+  for (const auto& given : plan.overrides(k)) o.overrides.push_back(given.item);
+  o.quiet = quiet;
+  return run(o);
+}
+
 int main(int argc, char** argv) {
   std::signal(SIGXFSZ, SIG_IGN);  // past ulimit -f a write fails with EFBIG (an error message), not the process
   CLI::App app{"chute_sim " CHUTE_VERSION ": granular chute flows (Savage-Hutter equations, NOC scheme)"};
@@ -277,6 +312,17 @@ int main(int argc, char** argv) {
   CLI::App* keys_cmd = app.add_subcommand("keys", "the scenario keys: default, unit, allowed values, meaning");
   keys_cmd->add_option("key", key_names, "dotted keys to describe (default: every key, as a Markdown table)");
 
+  std::string sweep_file, sweep_dir;
+  long long member = -1;
+  bool count = false, sweep_quiet = false;
+  CLI::App* sweep_cmd = app.add_subcommand("sweep", "run one member of a sweep file (for job arrays)");
+  sweep_cmd->add_option("sweep", sweep_file, "sweep file (TOML: scenario, [vary] or [[member]])")->required();
+  sweep_cmd->add_option("--member", member, "the member to run, from 0 (e.g. $SLURM_ARRAY_TASK_ID)")
+      ->check(CLI::NonNegativeNumber);
+  sweep_cmd->add_flag("--count", count, "print the number of members and exit");
+  sweep_cmd->add_option("-o,--output", sweep_dir, "folder for the member's file member-K.h5");
+  sweep_cmd->add_flag("-q,--quiet", sweep_quiet, "no progress line or summary");
+
   // --help and --version print as CLI11 prints them; a usage error is one line, status 2
   const auto usage_error = [&](const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);
@@ -297,6 +343,7 @@ int main(int argc, char** argv) {
     if (*check_cmd) return check(path, overrides, print);
     if (*bench_cmd) return bench(path, overrides, repeat);
     if (*keys_cmd) return keys(key_names);
+    if (*sweep_cmd) return sweep(sweep_file, member, count, sweep_dir, sweep_quiet);
   } catch (const CLI::ParseError& e) {
     return usage_error(e);
   } catch (const chute::ScenarioError& e) {

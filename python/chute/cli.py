@@ -10,6 +10,8 @@
     chute keys [KEY ...]                          the scenario keys (as chute_sim keys)
     chute sweep SCENARIO --vary KEY=A:B:N|V1,V2,... [--vary ...] -o SWEEP.nc [--kind lhs --n N --seed S]
                 [--on-error nan] [--threads N] [--scheduler ADDRESS] [--fields]   a sweep into one Dataset
+    chute sweep --plan SWEEP.toml -o SWEEP.nc, chute sweep ... --write-plan SWEEP.toml   sweep files (job arrays)
+    chute gather SWEEP.toml DIR -o SWEEP.nc       the members chute_sim sweep --member K -o DIR ran
     chute calibrate OBS.csv --scenario S.toml --fit KEY=LOW:HIGH [--fit ...] [--time T] [--plot FIG]
     chute bench [--tiny] [--repeat N] [--markdown FILE] [--figure PNG]   speed, memory, numpy and PyClaw
 
@@ -388,6 +390,10 @@ def parser() -> argparse.ArgumentParser:
                                      "Dataset (netCDF-4), here or on a Dask cluster")
     ensembles.add_arguments(w)
     w.set_defaults(func=ensembles.command)
+
+    g = sub.add_parser("gather", help="assemble the members a job array ran with chute_sim sweep into the sweep's Dataset")
+    ensembles.add_gather_arguments(g)
+    g.set_defaults(func=ensembles.gather_command)
 
     from . import calibration
 

@@ -510,6 +510,84 @@ def exceedance(values, levels=None) -> tuple[np.ndarray, np.ndarray]:
     return levels, (v[None, :] > levels[:, None]).mean(axis=1)
 
 
+# --- sweep files: job arrays (chute_sim sweep --member K) and chute gather ------------------------------
+
+def _toml_value(text: str) -> Any:
+    try:
+        import tomllib
+    except ImportError:  # Python < 3.11
+        import tomli as tomllib
+    return tomllib.loads(f"v = {text}")["v"]
+
+
+def read_plan(path: str | os.PathLike) -> tuple[Scenario, Design]:
+    """A sweep file (``cpp/include/chute/io/sweep_toml.hpp``, read by the same C++ as ``chute_sim sweep``):
+    its base scenario and its design."""
+    d = _core.read_sweep(os.fspath(path))
+    base = Scenario.from_toml(d["scenario"])
+    keys = tuple(d["keys"])
+    values = tuple(tuple(_toml_value(v) for v in member) for member in d["members"])
+    axes = ()
+    if d["kind"] == "product":
+        axes = tuple(tuple(dict.fromkeys(member[j] for member in values)) for j in range(len(keys)))
+    return base, Design(keys, values, tuple(d["shape"]), d["kind"], d["seed"], axes)
+
+
+def write_plan(plan: Design, scenario: str | os.PathLike, path: str | os.PathLike) -> None:
+    """Writes ``plan`` as a sweep file for ``chute_sim sweep`` (a product as [vary], any other design as
+    its [[member]] list, with its kind and seed) whose base is the scenario file ``scenario`` (written
+    relative to the sweep file's folder). ``path`` must be a new file."""
+    from .scenario import toml_literal
+
+    folder = os.path.dirname(os.path.abspath(path))
+    base = os.path.relpath(os.path.abspath(scenario), folder)
+    lines = [f"scenario = {toml_literal(base)}", f"kind = {toml_literal(plan.kind)}"]
+    if plan.seed is not None:
+        lines.append(f"seed = {plan.seed}")
+    if plan.kind == "product":
+        lines.append("[vary]")
+        lines += [f"{toml_literal(key)} = [{', '.join(toml_literal(v, key) for v in axis)}]"
+                  for key, axis in zip(plan.keys, plan.axes)]
+    else:
+        for member in plan.values:
+            lines.append("[[member]]")
+            lines += [f"{toml_literal(key)} = {toml_literal(v, key)}" for key, v in zip(plan.keys, member)]
+    try:
+        with open(path, "x", encoding="utf-8") as f:
+            f.write("\n".join(lines) + "\n")
+    except FileExistsError:
+        raise SweepError(f"cannot write '{os.fspath(path)}': it exists; a sweep file is written only as a new file") from None
+    except OSError as e:
+        raise SweepError(f"cannot write '{os.fspath(path)}': {e.strerror or e}") from None
+
+
+def member_file(folder: str | os.PathLike, k: int, members: int) -> str:
+    """The file ``chute_sim sweep --member k -o folder`` writes: folder/member-K.h5, K zero-padded."""
+    return os.path.join(os.fspath(folder), f"member-{k:0{len(str(members - 1))}d}.h5")
+
+
+def gather(plan_path: str | os.PathLike, folder: str | os.PathLike, *, output: str | os.PathLike | None = None,
+           fields: bool = False):
+    """The Dataset of a sweep whose members ``chute_sim sweep`` ran into ``folder``: the same as
+    :func:`sweep` gives for the plan. A member without its file is ``message`` "not run" (``done`` 0);
+    a file that holds another scenario than its member's is refused naming it."""
+    from .results import load
+
+    base, plan = read_plan(plan_path)
+    store = _Store(base, plan, _series_times(base), fields, output)
+    for k in range(len(plan)):
+        path = member_file(folder, k, len(plan))
+        if not os.path.exists(path):
+            continue
+        result = load(path)
+        if result.scenario != base.with_values(plan.member(k)):
+            raise SweepError(f"{path}: holds another scenario than member {k} of {os.fspath(plan_path)} "
+                             f"({_described(plan.member(k))})")
+        store.put(k, _outcome(result, store.times, fields))
+    store.save()
+    return store.dataset()
+
+
 # --- the command line: chute sweep ----------------------------------------------------------------------
 
 def parse_vary(text: str, kind: str) -> tuple[str, Any]:
@@ -563,12 +641,16 @@ def _value(text: str, key: str) -> Any:
 
 def add_arguments(p) -> None:
     """The arguments of ``chute sweep``."""
-    p.add_argument("scenario", help="the base scenario (TOML)")
-    p.add_argument("--vary", action="append", default=[], metavar="KEY=SPEC", required=True,
+    p.add_argument("scenario", nargs="?", help="the base scenario (TOML), with --vary")
+    p.add_argument("--vary", action="append", default=[], metavar="KEY=SPEC",
                    help="a key and its values: A:B:N (N values from A to B) or V1,V2,... (TOML values; bare words "
                         "are strings); with --kind lhs or random, bounds A:B. Repeatable")
-    p.add_argument("-o", "--output", required=True, help="the sweep's Dataset (netCDF-4/HDF5); rerun with the same "
-                   "file to finish an interrupted sweep")
+    p.add_argument("--plan", metavar="SWEEP.toml", help="a sweep file (base scenario and members) instead of "
+                   "SCENARIO and --vary")
+    p.add_argument("-o", "--output", help="the sweep's Dataset (netCDF-4/HDF5); rerun with the same file to finish an "
+                   "interrupted sweep")
+    p.add_argument("--write-plan", metavar="SWEEP.toml", help="write the design as a sweep file for job arrays "
+                   "(chute_sim sweep SWEEP.toml --member K -o DIR, then chute gather) instead of running it")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="override a key of the base scenario (TOML value); repeatable")
     p.add_argument("--kind", choices=("product", "lhs", "random"), default="product",
@@ -583,16 +665,46 @@ def add_arguments(p) -> None:
     p.add_argument("-q", "--quiet", action="store_true", help="no progress bar or summary")
 
 
+def add_gather_arguments(p) -> None:
+    """The arguments of ``chute gather``."""
+    p.add_argument("plan", metavar="SWEEP.toml", help="the sweep file the members were run from")
+    p.add_argument("folder", metavar="DIR", help="the folder of the members' files (chute_sim sweep -o DIR)")
+    p.add_argument("-o", "--output", required=True, help="the sweep's Dataset (netCDF-4/HDF5)")
+    p.add_argument("--fields", action="store_true", help="keep every member's snapshots h and u")
+
+
+def _plan(args) -> tuple[Scenario, Design]:
+    """The base scenario and design of ``chute sweep``'s command line."""
+    if args.plan:
+        if args.scenario or args.vary or args.set or args.n is not None or args.seed is not None or args.kind != "product":
+            raise SweepError("--plan gives the base scenario and the members: no SCENARIO, --vary, --set, --kind, "
+                             "--n or --seed with it")
+        return read_plan(args.plan)
+    if not args.scenario or not args.vary:
+        raise SweepError("give SCENARIO and at least one --vary KEY=SPEC, or --plan SWEEP.toml")
+    parameters = dict(parse_vary(v, args.kind) for v in args.vary)
+    if len(parameters) != len(args.vary):
+        raise SweepError("--vary names a key twice")
+    return Scenario.from_toml(args.scenario, args.set), design(parameters, args.kind, args.n, args.seed)
+
+
 def command(args) -> int:
     """``chute sweep``: exit 0 when every member ran, 1 when a member or the output failed, 2 when the command
     line or the base scenario is wrong."""
     import sys
     try:
-        parameters = dict(parse_vary(v, args.kind) for v in args.vary)
-        if len(parameters) != len(args.vary):
-            raise SweepError("--vary names a key twice")
-        base = Scenario.from_toml(args.scenario, args.set)
-        plan = design(parameters, args.kind, args.n, args.seed)
+        base, plan = _plan(args)
+        if args.write_plan:
+            if args.set:
+                raise SweepError("--write-plan writes the scenario file's name, not --set overrides: put them in "
+                                 "the scenario file")
+            write_plan(plan, args.scenario, args.write_plan)
+            if not args.quiet:
+                print(f"chute: wrote {args.write_plan}: {len(plan)} members; run each with chute_sim sweep "
+                      f"{args.write_plan} --member K -o DIR (K from 0 to {len(plan) - 1}), then chute gather")
+            return 0
+        if not args.output:
+            raise SweepError("give -o OUTPUT (the Dataset) or --write-plan SWEEP.toml")
     except (SweepError, ScenarioError) as e:
         print(f"chute: {e}", file=sys.stderr)
         return 2
@@ -610,7 +722,19 @@ def command(args) -> int:
     finally:
         if client is not None:
             client.close()
-    failed = int((ds["message"].values != "").sum())
-    if not args.quiet:
-        print(f"chute: wrote {args.output}: {len(plan)} members, {failed} could not run")
-    return 1 if failed else 0
+    return _report(ds, args.output, args.quiet)
+
+
+def _report(ds, output, quiet: bool) -> int:
+    failed = int(((ds["message"].values != "") & (ds["done"].values == 1)).sum())
+    missing = int((ds["done"].values == 0).sum())
+    if not quiet:
+        print(f"chute: wrote {output}: {ds['done'].size} members, {failed} could not run"
+              + (f", {missing} not run" if missing else ""))
+    return 1 if failed or missing else 0
+
+
+def gather_command(args) -> int:
+    """``chute gather``: exit 0 when every member's file is there and ran, 1 otherwise."""
+    ds = gather(args.plan, args.folder, output=args.output, fields=args.fields)
+    return _report(ds, args.output, False)

@@ -16,6 +16,7 @@
 #include "chute/exact.hpp"
 #include "chute/io/hdf5.hpp"
 #include "chute/io/scenario_toml.hpp"
+#include "chute/io/sweep_toml.hpp"
 #include "chute/progress.hpp"
 
 namespace py = pybind11;
@@ -288,6 +289,18 @@ PYBIND11_MODULE(_core, m) {
   }, "Every scenario key as (key, default TOML text, allowed, unit, meaning), in file order.");
   m.def("describe_key", [=](const std::string& key) { return key_tuple(chute::describe_key(key)); }, py::arg("key"),
         "One key as keys() gives it; ScenarioError naming the closest key for an unknown one.");
+  m.def(
+      "read_sweep",
+      [](const std::string& path) {
+        const chute::SweepPlan plan = chute::read_sweep(path);
+        py::dict d;
+        d["scenario"] = plan.scenario, d["kind"] = plan.kind, d["keys"] = plan.keys, d["members"] = plan.members;
+        d["shape"] = plan.shape, d["seed"] = plan.seed < 0 ? py::object(py::none()) : py::int_(plan.seed);
+        return d;
+      },
+      py::arg("path"),
+      "A sweep file (chute/io/sweep_toml.hpp): scenario (path), kind, seed (or None), keys, members (each "
+      "member's values as TOML text), shape.");
   m.def("key_table", &chute::key_table_markdown, "The keys as a Markdown table (README.md, chute_sim keys).");
   m.def("key_text", [](const std::string& key) { return chute::key_text(chute::describe_key(key)); }, py::arg("key"),
         "One key for a terminal, as chute_sim keys KEY prints it.");

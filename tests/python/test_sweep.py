@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import chute
+from conftest import installed_program
 from chute import ensembles
 from chute.ensembles import SweepError
 
@@ -251,3 +252,93 @@ def test_the_vary_values_are_toml_values_or_bare_words():
         ("numerics.limiter", ["minmod", "superbee"])
     assert ensembles.parse_vary("channel.slope=40:50:3", "product") == ("channel.slope", [40.0, 45.0, 50.0])
     assert ensembles.parse_vary("channel.slope=40:50", "lhs") == ("channel.slope", (40.0, 50.0))
+
+
+# --- sweep files, job arrays and chute gather ---
+
+def test_a_written_plan_reads_back_as_the_same_design(tmp_path):
+    scenario = tmp_path / "base.toml"
+    scenario.write_text(BASE.toml)
+    for plan in (chute.design(GRID), chute.design({"material.bed_friction": (18.0, 24.0)}, "lhs", 5, 3)):
+        path = tmp_path / f"{plan.kind}.toml"
+        ensembles.write_plan(plan, scenario, path)
+        base, again = ensembles.read_plan(path)
+        assert again == plan and base == BASE
+    with pytest.raises(SweepError, match="it exists"):
+        ensembles.write_plan(chute.design(GRID), scenario, tmp_path / "product.toml")
+
+
+@pytest.mark.parametrize("text, message", [
+    ('[vary]\n"material.bed_friction" = [20.0]\n', "scenario: give the base scenario file"),
+    ('scenario = "base.toml"\n', "give either a [vary] table"),
+    ('scenario = "base.toml"\n[vary]\n"material.bed_frction" = [20.0]\n', "did you mean 'material.bed_friction'"),
+    ('scenario = "base.toml"\n[vary]\n"material.bed_friction" = []\n', "non-empty array"),
+    ('scenario = "base.toml"\n[vary]\n"material.bed_friction" = [[1.0]]\n', "a number, a boolean or a string"),
+    ('scenario = "base.toml"\nseed = -1\n[[member]]\n"channel.slope" = 40.0\n', "seed: allowed a non-negative"),
+    ('scenario = "base.toml"\ncolour = 1\n[[member]]\n"channel.slope" = 40.0\n', "unknown key 'colour'"),
+    ('scenario = "base.toml"\n[[member]]\n"channel.slope" = 40.0\n[[member]]\n"material.bed_friction" = 20.0\n',
+     "member 1: every [[member]] gives the same keys"),
+])
+def test_a_malformed_sweep_file_is_refused_naming_the_key(tmp_path, text, message):
+    (tmp_path / "base.toml").write_text(BASE.toml)
+    path = tmp_path / "sweep.toml"
+    path.write_text(text)
+    with pytest.raises(chute.ScenarioError) as e:
+        ensembles.read_plan(path)
+    assert message in str(e.value) and str(path) in str(e.value)
+
+
+CHUTE_SIM = installed_program("chute_sim")
+
+
+@pytest.mark.skipif(CHUTE_SIM is None, reason="chute_sim is not installed")
+def test_a_job_array_of_chute_sim_members_gathers_into_the_sweeps_dataset(tmp_path, product):
+    scenario = tmp_path / "base.toml"
+    scenario.write_text(BASE.toml)
+    plan = tmp_path / "sweep.toml"
+    p = _chute(str(scenario), "--vary", "material.bed_friction=20,24", "--vary", "channel.slope=45.0,50.0",
+               "--write-plan", str(plan), "-q", cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    count = subprocess.run([CHUTE_SIM, "sweep", str(plan), "--count"], capture_output=True, text=True)
+    assert count.stdout == "4\n"
+    for k in (0, 1, 3):  # member 2's job has not run
+        run = subprocess.run([CHUTE_SIM, "sweep", str(plan), "--member", str(k), "-o", str(tmp_path / "members"), "-q"],
+                             capture_output=True, text=True)
+        assert run.returncode == 0, run.stderr
+    partial = ensembles.gather(plan, tmp_path / "members")
+    assert list(partial["done"].values.ravel()) == [1, 1, 0, 1]
+    subprocess.run([CHUTE_SIM, "sweep", str(plan), "--member", "2", "-o", str(tmp_path / "members"), "-q"], check=True)
+    g = subprocess.run([sys.executable, "-m", "chute.cli", "gather", str(plan), str(tmp_path / "members"), "-o",
+                        str(tmp_path / "gathered.nc")], capture_output=True, text=True)
+    assert g.returncode == 0, g.stderr
+    gathered = xr.load_dataset(tmp_path / "gathered.nc", engine="h5netcdf")
+    for name in product.data_vars:  # chute_sim's members are the same bits as chute.sweep's
+        assert np.array_equal(gathered[name].values, product[name].values, equal_nan=product[name].dtype.kind == "f"), name
+    bad = subprocess.run([CHUTE_SIM, "sweep", str(plan), "--member", "4", "-o", str(tmp_path / "members")],
+                         capture_output=True, text=True)
+    assert bad.returncode == 2 and "member 4 does not exist: allowed 0 to 3" in bad.stderr
+
+
+@pytest.mark.skipif(CHUTE_SIM is None, reason="chute_sim is not installed")
+def test_gather_refuses_a_member_file_of_another_scenario(tmp_path):
+    scenario = tmp_path / "base.toml"
+    scenario.write_text(BASE.toml)
+    plan = tmp_path / "sweep.toml"
+    ensembles.write_plan(chute.design({"material.bed_friction": [20.0, 24.0]}), scenario, plan)
+    (tmp_path / "members").mkdir()
+    chute.run(BASE, output=tmp_path / "members" / "member-1.h5")  # bed_friction 22, not 24
+    with pytest.raises(SweepError, match=r"member-1.h5: holds another scenario than member 1"):
+        ensembles.gather(plan, tmp_path / "members")
+
+
+def test_the_plan_option_runs_a_sweep_file(tmp_path, product):
+    scenario = tmp_path / "base.toml"
+    scenario.write_text(BASE.toml)
+    plan = tmp_path / "sweep.toml"
+    ensembles.write_plan(chute.design(GRID), scenario, plan)
+    p = _chute("--plan", str(plan), "-o", "s.nc", "-q", cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    ds = xr.load_dataset(tmp_path / "s.nc", engine="h5netcdf")
+    assert np.array_equal(ds["stop_time"].values, product["stop_time"].values, equal_nan=True)
+    p = _chute("--plan", str(plan), "--vary", "channel.slope=40,45", "-o", "t.nc", cwd=tmp_path)
+    assert p.returncode == 2 and "--plan gives the base scenario and the members" in p.stderr
