@@ -28,7 +28,7 @@ from .scenario import Scenario
 
 __all__ = ["save", "panels", "compare", "xt", "series", "shock_position", "u_max_vs_distance", "wall_force",
            "shock_figure", "animate", "film_scenario", "film_writer", "describe", "parameter_label", "paper_time",
-           "paper_panel", "VIEWS", "PAGE", "XT_SNAPSHOTS", "PANELS"]
+           "paper_panel", "exceedance", "VIEWS", "PAGE", "XT_SNAPSHOTS", "PANELS"]
 
 MASS = "0.6"  # grey fill of the granular mass
 SURFACE = "red"  # the free surface
@@ -853,3 +853,39 @@ def animate(result: Result, path: str | os.PathLike, *, fps: float = 10.0, view:
             _stamp(a, result.time[k], view, paper=False)
             writer.grab_frame()
     return path
+
+
+def exceedance(dataset, names: Sequence[str] = ("h_wall", "impact_velocity", "support"), *, caption: str | None = None):
+    """Exceedance curves of an ensemble or sweep (:func:`chute.sweep`, :func:`chute.ensemble`): for each
+    diagnostic in ``names``, the share of members whose value exceeds a level, over the members with a
+    finite value. Returns the Figure (one panel per diagnostic, with a caption naming the members and the
+    varied keys)."""
+    from matplotlib.figure import Figure
+
+    from .ensembles import DIAGNOSTICS, exceedance as curve
+
+    unknown = [n for n in names if n not in DIAGNOSTICS]
+    if unknown or not names:
+        raise KeyError(f"exceedance plots the diagnostics {', '.join(DIAGNOSTICS)}; got {', '.join(map(repr, unknown))}")
+    width, height = 3.2 * len(names), 3.0
+    fig = Figure(figsize=(width, height + _CAPTION))
+    for j, name in enumerate(names):
+        a = fig.add_subplot(1, len(names), j + 1)
+        levels, p = curve(dataset[name].values)
+        a.step(np.r_[levels[0], levels], np.r_[1.0, p], where="post", color="0.2")
+        units, meaning = DIAGNOSTICS[name]
+        a.set_xlabel(f"{name} ({_unit(units)})", fontsize=FONT + 1)
+        a.set_ylabel("probability of exceedance" if j == 0 else "", fontsize=FONT + 1)
+        a.set_ylim(0.0, 1.02)
+        a.tick_params(labelsize=FONT)
+        a.grid(alpha=0.3)
+    members = int(np.size(dataset["done"].values))
+    varied = [k for k in dataset.coords if k not in ("member", "series_time", "time", "x")]
+    base = Scenario.from_text(dataset.attrs["scenario"], "<sweep>")
+    text = caption if caption is not None else (
+        f"{members} members ({dataset.attrs.get('kind', '')}) varying {', '.join(varied)}; "
+        f"{base.get('numerics.cells')} cells, {base.get('numerics.limiter')}")
+    fig.subplots_adjust(left=_LEFT / width, right=1.0 - _RIGHT / width, bottom=(_BOTTOM + _CAPTION) / (height + _CAPTION),
+                        wspace=0.35)
+    _put_caption(fig, text)
+    return fig

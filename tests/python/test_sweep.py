@@ -342,3 +342,16 @@ def test_the_plan_option_runs_a_sweep_file(tmp_path, product):
     assert np.array_equal(ds["stop_time"].values, product["stop_time"].values, equal_nan=True)
     p = _chute("--plan", str(plan), "--vary", "channel.slope=40,45", "-o", "t.nc", cwd=tmp_path)
     assert p.returncode == 2 and "--plan gives the base scenario and the members" in p.stderr
+
+
+def test_the_exceedance_figure_draws_each_diagnostics_curve_with_its_unit(product):
+    fig = chute.plot.exceedance(product, ("h_wall", "impact_velocity"))
+    axes = fig.axes
+    assert [a.get_xlabel() for a in axes] == ["h_wall (m)", "impact_velocity (m/s)"]
+    for a, name in zip(axes, ("h_wall", "impact_velocity")):
+        x, y = a.lines[0].get_data()
+        levels, p = ensembles.exceedance(product[name].values)
+        assert np.array_equal(x[1:], levels) and np.array_equal(y[1:], p) and y[0] == 1.0
+    assert "4 members (product) varying material.bed_friction, channel.slope" in fig.texts[-1].get_text()
+    with pytest.raises(KeyError, match="'depth'"):
+        chute.plot.exceedance(product, ("depth",))
