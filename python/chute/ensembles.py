@@ -495,8 +495,16 @@ def ensemble(base: Scenario | str | os.PathLike, distributions: Mapping[str, Any
              kind: str = "lhs", **options):
     """A sampled sweep whose members are drawn from ``distributions`` (scipy.stats frozen distributions,
     or bounds (low, high) for uniform): a Latin hypercube by default. Returns the Dataset of
-    :func:`sweep`; :func:`exceedance` turns a diagnostic into its exceedance curve."""
-    return sweep(base, design(distributions, kind, n, seed), **options)
+    :func:`sweep` with, for every diagnostic NAME that some member has, its exceedance curve
+    ``NAME_exceedance`` (the share of members above each level, :func:`exceedance`) on the dimension
+    ``NAME_level`` (the members' sorted finite values); :func:`chute.plot.exceedance` draws them."""
+    ds = sweep(base, design(distributions, kind, n, seed), **options)
+    for name, (units, meaning) in DIAGNOSTICS.items():
+        if np.isfinite(ds[name].values).any():
+            levels, p = exceedance(ds[name].values)
+            ds = ds.assign_coords({f"{name}_level": (f"{name}_level", levels, {"units": units})})
+            ds[f"{name}_exceedance"] = (f"{name}_level", p, {"long_name": f"share of members with {name} above the level"})
+    return ds
 
 
 def exceedance(values, levels=None) -> tuple[np.ndarray, np.ndarray]:

@@ -355,3 +355,12 @@ def test_the_exceedance_figure_draws_each_diagnostics_curve_with_its_unit(produc
     assert "4 members (product) varying material.bed_friction, channel.slope" in fig.texts[-1].get_text()
     with pytest.raises(KeyError, match="'depth'"):
         chute.plot.exceedance(product, ("depth",))
+
+
+def test_an_ensemble_carries_the_exceedance_curve_of_each_diagnostic():
+    stats = pytest.importorskip("scipy.stats")
+    ds = chute.ensemble(BASE, {"material.bed_friction": stats.uniform(18, 6)}, n=4, seed=5)
+    levels, p = ensembles.exceedance(ds["h_wall"].values)
+    assert np.array_equal(ds["h_wall_level"].values, levels) and np.array_equal(ds["h_wall_exceedance"].values, p)
+    assert list(p) == [0.75, 0.5, 0.25, 0.0]
+    assert "support_exceedance" in ds or np.isnan(ds["support"].values).all()
