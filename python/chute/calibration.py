@@ -167,13 +167,14 @@ class _Model:
     def scenario(self, p: np.ndarray) -> Scenario:
         return self.base.with_values({**{k: float(v) for k, v in zip(self.keys, p)}, **self.extra})
 
-    def run(self, p: np.ndarray):
+    def run(self, p: np.ndarray, client: Any = None):
         self.evaluations += 1
         try:
-            result = run(self.scenario(p))
+            scenario = self.scenario(p)
         except ScenarioError as e:
             raise CalibrationError(f"the fit reached values the scenario refuses ({_named(self.keys, p)}): {e}; "
                                    "narrow the bounds") from None
+        result = run(scenario) if client is None else client.submit(_run_task, scenario.toml, pure=False).result()
         if not result.complete:
             raise CalibrationError(f"the run at {_named(self.keys, p)} did not complete: {result.message}")
         return result
@@ -196,13 +197,18 @@ class _Model:
         return np.concatenate([raw[name] / self.obs.scale(name) for name in raw])
 
 
+def _run_task(toml: str):
+    """For Dask workers: the scenario travels as its normalized TOML, the Result comes back pickled."""
+    return run(Scenario.from_text(toml, "<calibration>"))
+
+
 def _named(keys, p) -> str:
     return ", ".join(f"{k} = {v:.6g}" for k, v in zip(keys, p))
 
 
 def calibrate(base: Scenario | str | os.PathLike, observations: Any, parameters: Sequence[str],
               bounds: Mapping[str, tuple[float, float]], *, time: float | None = None, step: float = 0.1,
-              threads: int | None = None, max_evaluations: int = 200) -> Calibration:
+              threads: int | None = None, client: Any = None, max_evaluations: int = 200) -> Calibration:
     """Fits ``parameters`` (scenario keys, each with ``bounds[key] = (low, high)`` in the key's units) so
     that ``base`` run with them matches ``observations`` (see the module), by scipy's bounded least
     squares (trust region reflective) from the base scenario's values.
@@ -213,6 +219,7 @@ def calibrate(base: Scenario | str | os.PathLike, observations: Any, parameters:
     benchmark (200 cells) from δ = 19°, φ = 36°, the fit ended this far from the true δ = 22°: steps of
     1 % and 3 % of the bounds, 3.4° and 1.3° (one noise sample); 5 %, 0.7–1.3°; 10 %, 0.3–0.9° (three
     and four samples): hence 10 %. ``threads``: runs of the Jacobian at once (default: every core);
+    ``client``: a ``dask.distributed.Client`` to make the runs on instead (the same fit, bit for bit);
     ``max_evaluations``: at most this many residual evaluations (scipy's max_nfev).
     """
     try:
@@ -254,7 +261,7 @@ def calibrate(base: Scenario | str | os.PathLike, observations: Any, parameters:
     def result_at(p):
         key = np.asarray(p, dtype=float).tobytes()
         if key not in cache:
-            cache[key] = model.run(np.asarray(p, dtype=float))
+            cache[key] = model.run(np.asarray(p, dtype=float), client)
         return cache[key]
 
     def residuals(p):

@@ -105,3 +105,15 @@ def test_the_command_prints_the_fit_and_names_a_bad_bound(truth, tmp_path):
     p = subprocess.run([sys.executable, "-m", "chute.cli", "calibrate", str(csv), "--scenario", str(scenario),
                         "--fit", "material.bed_friction=15"], capture_output=True, text=True)
     assert p.returncode == 2 and "--fit 'material.bed_friction=15': give KEY=LOW:HIGH" in p.stderr
+
+
+def test_a_dask_cluster_gives_the_same_fit(truth):
+    distributed = pytest.importorskip("distributed")
+    obs = _series(truth, 3)
+    here = chute.calibrate(START, obs, ["material.bed_friction"], {"material.bed_friction": (15.0, 28.0)})
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        there = chute.calibrate(START, obs, ["material.bed_friction"], {"material.bed_friction": (15.0, 28.0)},
+                                client=client)
+    assert there.values == here.values and there.evaluations == here.evaluations
+    assert np.array_equal(there.residuals["shock"], here.residuals["shock"])
