@@ -19,9 +19,9 @@ from .results import Result, Series, load
 from .run import resume, run
 from .scenario import KeyInfo, Scenario, keys
 from .calibration import calibrate
-from .ensembles import design, ensemble, sweep
+from .ensembles import design, ensemble, run_batch, sweep
 
 __all__ = [
     "Scenario", "Result", "Series", "run", "resume", "load", "plot", "ScenarioError", "OutputError", "KeyInfo",
-    "keys", "earth_pressure_coefficients", "limiter_names", "scenario_keys", "__version__", "sweep", "ensemble", "design", "calibrate",
+    "keys", "earth_pressure_coefficients", "limiter_names", "scenario_keys", "__version__", "sweep", "ensemble", "design", "calibrate", "run_batch",
 ]

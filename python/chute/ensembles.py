@@ -17,20 +17,18 @@ import json
 import math
 import os
 import secrets
-import threading
 import time as _time
-from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from dataclasses import dataclass
 from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
 from . import _core
-from .results import EVENTS
+from .results import Result
 from .run import run
 from .scenario import Scenario, ScenarioError
 
-__all__ = ["Design", "design", "sweep", "ensemble", "DIAGNOSTICS", "SERIES", "SweepError"]
+__all__ = ["Design", "design", "sweep", "ensemble", "run_batch", "DIAGNOSTICS", "SERIES", "SweepError"]
 
 # name -> (units, meaning): one number per member
 DIAGNOSTICS = {
@@ -201,20 +199,45 @@ def _failed(message: str) -> dict:
     return {"message": message}
 
 
-def run_member(base: Scenario, values: Mapping[str, Any], times: np.ndarray, fields: bool,
-               stop: threading.Event | None = None) -> dict:
+def run_member(base: Scenario, values: Mapping[str, Any], times: np.ndarray, fields: bool) -> dict:
     """Runs one member; returns its diagnostics, series and message (a fault or an inadmissible scenario
     is returned as a message, not raised)."""
     try:
         scenario = base.with_values(values)
     except ScenarioError as e:
         return _failed(str(e))
+    return _outcome(run(scenario), times, fields)
 
-    def report(t, t_end, steps):
-        if stop is not None and stop.is_set():
-            raise KeyboardInterrupt("sweep stopped")
-    result = run(scenario, progress=report)
-    return _outcome(result, times, fields)
+
+def run_batch(scenarios: Sequence[Scenario], *, threads: int | None = None, snapshots: bool = True,
+              done: Callable[[int, Any], None] | None = None) -> list:
+    """Runs every scenario to its t_end on ``threads`` threads in C++ (``chute/batch.hpp``; default:
+    every core), the GIL released, and returns their Results in the order given: each member is an
+    independent run, so a result is the same bits as :func:`chute.run` gives, for any number of threads.
+    ``snapshots=False`` keeps only each result's last snapshot (the series and events whole), for large
+    batches. ``done(k, result)``, if given, is called as member k finishes (in the order they finish);
+    an exception it raises, or Ctrl-C, stops the members still running and is raised."""
+    scenarios = list(scenarios)
+    for s in scenarios:
+        if not isinstance(s, Scenario):
+            raise ScenarioError(f"run_batch takes chute.Scenario objects, got {type(s).__name__}")
+    threads = _threads(threads)
+    results: list = [None] * len(scenarios)
+
+    def finished(k: int, data: dict) -> None:
+        results[k] = Result(data, scenarios[k])
+        if done is not None:
+            done(k, results[k])
+    _core.run_batch([(s.text, s.source, list(s._overrides)) for s in scenarios], threads, finished, snapshots)
+    return results
+
+
+def _threads(threads: int | None) -> int:
+    if threads is None:
+        return os.cpu_count() or 1
+    if not isinstance(threads, int) or isinstance(threads, bool) or threads < 1:
+        raise SweepError(f"threads must be a positive integer, got {threads!r}")
+    return threads
 
 
 def _member_task(base_toml: str, values: Mapping[str, Any], times: np.ndarray, fields: bool) -> dict:
@@ -257,8 +280,7 @@ def sweep(base: Scenario | str | os.PathLike, parameters: Mapping[str, Any] | De
     plan = parameters if isinstance(parameters, Design) else design(parameters, kind, n, seed)
     if on_error not in ("raise", "nan"):
         raise SweepError(f"on_error must be 'raise' or 'nan', got {on_error!r}")
-    if threads is not None and (not isinstance(threads, int) or isinstance(threads, bool) or threads < 1):
-        raise SweepError(f"threads must be a positive integer, got {threads!r}")
+    _threads(threads)
     if not isinstance(fields, bool):
         raise SweepError(f"fields must be True or False, got {fields!r}")
     store = _Store(base, plan, _series_times(base), fields, output)
@@ -269,23 +291,21 @@ def sweep(base: Scenario | str | os.PathLike, parameters: Mapping[str, Any] | De
         raise SweepError(f"sweep member {k} ({_described(plan.member(k))}) could not run, as {output} records: "
                          f"{store.message[k]} (on_error='nan' keeps it and goes on)")
     bar = _progress(progress, len(plan), len(plan) - len(todo))
-    failure = None
+
+    def handle(k: int, outcome: dict) -> None:
+        store.put(k, outcome)
+        if bar is not None:
+            bar.update(1)
+        if outcome["message"] and on_error == "raise":
+            raise SweepError(f"sweep member {k} ({_described(plan.member(k))}): {outcome['message']} "
+                             "(on_error='nan' records it and goes on)")
+        store.save_if_due(save_interval)
     try:
-        for k, outcome in _execute(base, plan, todo, store.times, fields, client, threads):
-            store.put(k, outcome)
-            if bar is not None:
-                bar.update(1)
-            if outcome["message"] and on_error == "raise":
-                failure = SweepError(f"sweep member {k} ({_described(plan.member(k))}): {outcome['message']} "
-                                     "(on_error='nan' records it and goes on)")
-                break
-            store.save_if_due(save_interval)
+        _execute(base, plan, todo, store.times, fields, client, threads, handle)
     finally:
         if bar is not None:
             bar.close()
         store.save()
-    if failure is not None:
-        raise failure
     return store.dataset()
 
 
@@ -306,30 +326,28 @@ def _progress(progress: bool, total: int, done: int):
 
 
 def _execute(base: Scenario, plan: Design, todo: list[int], times: np.ndarray, fields: bool, client: Any,
-             threads: int | None):
-    """Yields (member, outcome) as members finish, in any order; on an exception in the caller (Ctrl-C,
-    a failed member with on_error='raise') the members still running are stopped."""
+             threads: int | None, handle: Callable[[int, dict], None]) -> None:
+    """Runs the members ``todo`` and calls ``handle(member, outcome)`` as each finishes, in any order; an
+    exception of ``handle`` (a failed member with on_error='raise') or Ctrl-C stops the members still
+    running and is raised."""
     if not todo:
         return
     if client is not None:
-        yield from _execute_dask(base, plan, todo, times, fields, client)
+        _execute_dask(base, plan, todo, times, fields, client, handle)
         return
-    stop = threading.Event()
-    with ThreadPoolExecutor(max_workers=threads or os.cpu_count() or 1) as pool:
-        futures = {pool.submit(run_member, base, plan.member(k), times, fields, stop): k for k in todo}
+    members, scenarios = [], []
+    for k in todo:
         try:
-            pending = set(futures)
-            while pending:
-                finished, pending = wait(pending, timeout=0.2, return_when=FIRST_COMPLETED)
-                for f in sorted(finished, key=lambda f: f.exception() is not None):  # the finished ones first
-                    yield futures[f], f.result()
-        finally:
-            stop.set()
-            for f in futures:
-                f.cancel()
+            scenarios.append(base.with_values(plan.member(k)))
+            members.append(k)
+        except ScenarioError as e:  # an inadmissible combination: no run
+            handle(k, _failed(str(e)))
+    run_batch(scenarios, threads=threads, snapshots=fields,
+              done=lambda j, result: handle(members[j], _outcome(result, times, fields)))
 
 
-def _execute_dask(base: Scenario, plan: Design, todo: list[int], times: np.ndarray, fields: bool, client: Any):
+def _execute_dask(base: Scenario, plan: Design, todo: list[int], times: np.ndarray, fields: bool, client: Any,
+                  handle: Callable[[int, dict], None]) -> None:
     try:
         from distributed import as_completed
     except ImportError:
@@ -337,7 +355,7 @@ def _execute_dask(base: Scenario, plan: Design, todo: list[int], times: np.ndarr
     futures = {client.submit(_member_task, base.toml, plan.member(k), times, fields, pure=False): k for k in todo}
     try:
         for f in as_completed(list(futures)):
-            yield futures[f], f.result()
+            handle(futures[f], f.result())
     finally:
         client.cancel(list(futures))
 

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "chute/batch.hpp"
 #include "chute/chute.hpp"
 #include "chute/exact.hpp"
 #include "chute/io/hdf5.hpp"
@@ -221,6 +222,42 @@ py::dict execute(chute::Simulation& sim, chute::RunFiles files, const std::optio
   return to_dict(result);
 }
 
+/// Drops every snapshot but the last (the final state), as a sweep keeps a member without its fields.
+void keep_last_snapshot(chute::Result& r) {
+  if (r.time.size() <= 1) return;
+  const auto materials = static_cast<Eigen::Index>(r.materials.size());
+  r.time = {r.time.back()};
+  r.h = r.h.bottomRows(1).eval(), r.u = r.u.bottomRows(1).eval();
+  if (r.strata.rows() > 0) r.strata = r.strata.bottomRows(materials).eval();
+}
+
+/// Many scenarios (text, source, overrides) on `threads` threads with the GIL released (chute/batch.hpp);
+/// done(k, result dict) is called as member k finishes, holding the GIL; Ctrl-C (polled every 0.1 s) or
+/// an exception of `done` stops the members still running and is raised. `snapshots` false keeps only
+/// the last snapshot of each result (keep_last_snapshot).
+void run_batch(const std::vector<std::tuple<std::string, std::string, Overrides>>& items, int threads,
+               const py::function& done, bool snapshots) {
+  std::vector<chute::Scenario> scenarios;
+  for (const auto& [text, source, given] : items) {
+    const std::vector<chute::Override> overrides = overrides_of(given);
+    scenarios.push_back(chute::parse_scenario_given(text, source, overrides));
+    chute::check_memory(scenarios.back(), source, overrides);
+  }
+  py::gil_scoped_release nogil;
+  chute::run_batch(
+      scenarios, threads,
+      [&](std::size_t k, chute::Result&& r) {
+        if (!snapshots) keep_last_snapshot(r);
+        py::gil_scoped_acquire gil;
+        done(k, to_dict(r));
+      },
+      [] {
+        py::gil_scoped_acquire gil;
+        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+        return true;
+      });
+}
+
 py::dict run(const std::string& text, const std::string& source, const Overrides& given,
              const std::optional<py::object>& h0, const std::optional<py::object>& u0, const std::string& checkpoint,
              const std::string& output, const std::optional<py::function>& report) {
@@ -353,6 +390,9 @@ PYBIND11_MODULE(_core, m) {
       py::arg("h_left"), py::arg("h_right"), py::arg("beta"), py::arg("x0"), py::arg("edges"), py::arg("t"),
       "Exact cell averages (h, h u) over [edges[j], edges[j+1]] at time t of the dam break h_left | h_right\n"
       "at rest at x0 (Stoker, wet; Ritter, h_right = 0), beta = K g cos(zeta). ValueError unless h_left > h_right >= 0.");
+  m.def("run_batch", &run_batch, py::arg("items"), py::arg("threads"), py::arg("done"), py::arg("snapshots") = true,
+        "Runs many scenarios (text, source, overrides) on threads with the GIL released; done(k, result dict) "
+        "as each finishes.");
   m.def("run", &run, py::arg("text"), py::arg("source") = "<scenario>", py::arg("overrides") = Overrides{},
         py::arg("h") = py::none(), py::arg("u") = py::none(), py::arg("checkpoint") = "", py::arg("output") = "",
         py::arg("report") = py::none(),

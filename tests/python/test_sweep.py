@@ -141,16 +141,51 @@ def test_exceedance_is_the_share_of_members_above_each_level():
         ensembles.exceedance([np.nan])
 
 
+# --- the batch runner ---
+
+def test_a_batch_gives_each_scenarios_own_run_in_order_for_any_thread_count():
+    scenarios = [BASE.with_values({"material.bed_friction": d}) for d in (18.0, 20.0, 22.0, 24.0, 26.0)]
+    alone = [chute.run(s) for s in scenarios]
+    for threads in (1, 2, 3):
+        finished = []
+        batch = chute.run_batch(scenarios, threads=threads, done=lambda k, r: finished.append(k))
+        assert sorted(finished) == list(range(5))
+        for a, b in zip(alone, batch):
+            assert np.array_equal(a.h, b.h) and np.array_equal(a.u, b.u) and a.steps == b.steps
+            assert all(np.array_equal(a.series[n], b.series[n], equal_nan=True) for n in a.series)
+            assert a.scenario == b.scenario
+    light = chute.run_batch(scenarios[:2], snapshots=False)
+    assert light[0].h.shape == (1, 100) and np.array_equal(light[0].h[0], alone[0].h[-1])
+    assert np.array_equal(light[0].series["shock"], alone[0].series["shock"], equal_nan=True)
+
+
+def test_an_exception_of_done_stops_the_batch_and_is_raised():
+    scenarios = [BASE.with_values({"output.t_end": 20.0})] * 6
+    finished = []
+
+    def done(k, result):
+        finished.append(k)
+        raise ValueError("enough")
+    with pytest.raises(ValueError, match="enough"):
+        chute.run_batch(scenarios, threads=2, done=done)
+    assert len(finished) == 1
+    with pytest.raises(chute.ScenarioError, match="chute.Scenario objects"):
+        chute.run_batch(["pudasaini2008.toml"])
+    with pytest.raises(SweepError, match="threads must be a positive integer"):
+        chute.run_batch(scenarios, threads=0)
+
+
 # --- the output file ---
 
 def _counting(monkeypatch):
+    """The scenarios the sweep hands to the batch runner."""
     calls = []
-    original = ensembles.run_member
+    original = ensembles.run_batch
 
-    def counted(base, values, *args):
-        calls.append(dict(values))
-        return original(base, values, *args)
-    monkeypatch.setattr(ensembles, "run_member", counted)
+    def counted(scenarios, **options):
+        calls.extend(scenarios)
+        return original(scenarios, **options)
+    monkeypatch.setattr(ensembles, "run_batch", counted)
     return calls
 
 
@@ -169,20 +204,20 @@ def test_a_rerun_skips_the_members_already_in_the_file(tmp_path, monkeypatch, pr
 
 def test_an_interrupted_sweep_keeps_what_it_ran_and_finishes_on_rerun(tmp_path, monkeypatch, product):
     path = tmp_path / "sweep.nc"
-    original = ensembles.run_member
-    ran = []
+    original = ensembles._outcome
+    handed = []
 
-    def interrupted(base, values, *args):
-        if len(ran) == 2:
+    def interrupted(result, *args):  # Ctrl-C as the third member comes in
+        if len(handed) == 2:
             raise KeyboardInterrupt
-        ran.append(values)
-        return original(base, values, *args)
-    monkeypatch.setattr(ensembles, "run_member", interrupted)
+        handed.append(result)
+        return original(result, *args)
+    monkeypatch.setattr(ensembles, "_outcome", interrupted)
     with pytest.raises(KeyboardInterrupt):
         chute.sweep(BASE, GRID, output=path, threads=1)
     partial = xr.load_dataset(path, engine="h5netcdf")
     assert int(partial["done"].sum()) == 2
-    monkeypatch.setattr(ensembles, "run_member", original)
+    monkeypatch.setattr(ensembles, "_outcome", original)
     calls = _counting(monkeypatch)
     finished = chute.sweep(BASE, GRID, output=path)
     assert len(calls) == 2
