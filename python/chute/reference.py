@@ -130,7 +130,7 @@ class Physics:
     @classmethod
     def from_scenario(cls, d: dict, scale: float) -> Physics:
         """``d``: the scenario as nested dicts (Scenario.to_dict()), ``scale`` its depth scale H (m);
-        as SavageHutter::from."""
+        as chute::physics_of."""
         ph, mat = d["physics"], d["material"]
         radians = lambda deg: deg * math.pi / 180.0  # noqa: E731
         zeta, g = radians(d["channel"]["slope"]), ph["gravity"]

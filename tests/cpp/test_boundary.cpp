@@ -98,7 +98,7 @@ TEST(StaticHold, ThinningLayerHeldWithinTheEarthPressureRange) {
   s.numerics.cells = 200;
   s.output.t_end = 1.0;
   s.output.times = {1.0};
-  const auto sh = chute::SavageHutter::from(s);
+  const auto sh = chute::physics_of(s);
   const double slope = -0.1, zeta = chute::radians(15.0), delta = chute::radians(22.0);
   ASSERT_LE(std::tan(zeta) - sh.k_active * slope, std::tan(delta));   // held with K_act
   ASSERT_GT(std::tan(zeta) - sh.k_passive * slope, std::tan(delta));  // not with K_pass

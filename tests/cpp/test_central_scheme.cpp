@@ -5,9 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "chute/exact.hpp"
@@ -209,7 +211,7 @@ BoreRun reflected_bore(EarthPressure model) {
   s.output.t_end = t;
   const Result r = simulate(s);
   EXPECT_TRUE(r.complete) << r.message;
-  const SavageHutter p = SavageHutter::from(s);
+  const SavageHutter p = physics_of(s);
   BoreRun b;
   b.dx = length / n;
   const exact::ReflectedBore bore(h1, u1, p.k_passive * p.g_normal, length);  // passive K inside the jump
@@ -370,4 +372,82 @@ TEST(Positivity, DryDamBreakAndPaperCase) {
   EXPECT_GE(min_h, 0.0);
   EXPECT_GE(r.h.minCoeff(), 0.0);
   EXPECT_GT(r.h.maxCoeff(), 0.05);  // a heap did form
+}
+
+// The scheme runs the equation object's physics: on a uniform layer the limited differences, the
+// flux differences and the pressure vanish, so one step of the scheme is exactly (bitwise) the
+// source step of SavageHutter and the friction law, gravity and then the friction projection, and
+// the wave speed the scheme records for the CFL bound is SavageHutter::cfl_speed of the new state.
+// Sampled: sliding down and up the slope, accelerating (slope > delta), decelerating and stopping
+// within the step (slope < delta).
+TEST(SchemeCallsTheEquation, UniformLayerTakesTheSourceStepAndRecordsTheCflSpeed) {
+  const int n = 40;
+  const double dx = 0.01;
+  const End open{End::Type::outflow};
+  int compared = 0, stopped = 0;
+  for (const double slope : {35.0, 15.0})
+    for (const double h0 : {0.002, 0.05, 0.3})
+      for (const double u0 : {-1.5, -1e-4, 1e-4, 0.8, 3.0}) {
+        Scenario s;
+        s.channel.slope = slope;
+        const SavageHutter p = physics_of(s, 0.1);
+        State w(n, dx);
+        w.h.setConstant(h0), w.u.setConstant(u0), w.m.setConstant(h0 * u0);
+        const double dt = 0.4 * dx / p.max_speed(h0, u0);
+        CentralScheme<Minmod, CoulombFriction> scheme(p, n);
+        scheme.step(w, dt, open, open);
+        const double m_expected = source_step<CoulombFriction>(p, h0 * u0, dt, h0);
+        double fastest = 0.0;
+        for (int i = w.first(); i < w.end(); ++i) {
+          EXPECT_EQ(w.h[i], h0) << slope << " " << h0 << " " << u0;
+          EXPECT_EQ(w.m[i], m_expected) << slope << " " << h0 << " " << u0 << " cell " << i;
+          fastest = std::max(fastest, p.cfl_speed(w.h[i], w.u[i]));
+          ++compared;
+        }
+        EXPECT_EQ(scheme.max_speed(), fastest) << slope << " " << h0 << " " << u0;
+        stopped += m_expected == 0.0;
+      }
+  EXPECT_EQ(compared, 2 * 3 * 5 * n);
+  EXPECT_GT(stopped, 0);  // some layers stopped within the step (and stayed exactly at rest)
+}
+
+namespace {
+/// A friction law that is not chute's: no friction at all. Only for the test below.
+struct Frictionless {
+  static constexpr std::string_view name = "frictionless";
+  static double impulse(const SavageHutter&, double, double, double) { return 0.0; }
+  static double yield(const SavageHutter&) { return 0.0; }
+};
+
+/// A granular column released against a wall on a 30 deg slope, 400 steps with the law `Law`.
+template <class Law>
+State slide(const SavageHutter& p) {
+  const int n = 100;
+  State w(n, 0.01);
+  for (int j = 20; j < 45; ++j) w.h[w.first() + j] = 0.05;
+  const double dt = 0.4 * w.dx / p.max_speed(0.05, 2.0);
+  CentralScheme<Minmod, Law> scheme(p, n);
+  for (int k = 0; k < 400; ++k) scheme.step(w, dt, End{End::Type::wall}, End{End::Type::wall});
+  return w;
+}
+}  // namespace
+
+// The friction law is the scheme's policy: another law changes the run, and a law that removes no
+// momentum gives the same bits as Coulomb friction with tan(delta) = 0.
+TEST(FrictionLaw, ThePolicyTypeIsWhatTheSchemeRuns) {
+  Scenario s;
+  s.channel.slope = 30.0;
+  const SavageHutter coulomb = physics_of(s, 0.05);
+  SavageHutter no_bound = coulomb;
+  no_bound.friction = 0.0;
+  const State with_friction = slide<CoulombFriction>(coulomb);
+  const State without = slide<Frictionless>(coulomb);
+  const State zero_bound = slide<CoulombFriction>(no_bound);
+  EXPECT_GT((with_friction.depth() - without.depth()).abs().maxCoeff(), 1e-3);
+  EXPECT_GT(without.momentum().sum(), with_friction.momentum().sum());  // friction slows the slide
+  EXPECT_TRUE((without.h == zero_bound.h).all());
+  EXPECT_TRUE((without.m == zero_bound.m).all());
+  // and the run-time dispatch picks Coulomb for both keys ("none" is a zero bound, physics_of)
+  for (const Friction f : {Friction::coulomb, Friction::none})
+    EXPECT_EQ(with_friction_law(f, [](auto law) { return std::string(decltype(law)::name); }), "coulomb");
 }

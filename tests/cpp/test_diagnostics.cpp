@@ -226,7 +226,7 @@ TEST(DiagnosticsRun, ReflectedBoreMovesAtTheExactSpeed) {
   s.output.times.clear();
   const Result r = simulate(s);
   ASSERT_TRUE(r.complete) << r.message;
-  const SavageHutter p = SavageHutter::from(s);
+  const SavageHutter p = physics_of(s);
   const double beta = p.k_passive * p.g_normal, dx = length / 400;
   const exact::ReflectedBore bore(h1, u1, beta, length);
   const Series& sr = r.series;

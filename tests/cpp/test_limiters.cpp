@@ -37,18 +37,18 @@ std::vector<std::pair<double, double>> pairs() {
 
 }  // namespace
 
-TYPED_TEST(Limiter, PhiLiesInTheSecondOrderTvdRegion) {
+TYPED_TEST(Limiter, PsiLiesInTheSecondOrderTvdRegion) {
   for (double r : ratios()) {
-    const double phi = TypeParam::slope(1.0, r);
+    const double psi = TypeParam::slope(1.0, r);
     const double upper = std::max(0.0, std::min(2.0 * r, 2.0));
-    EXPECT_GE(phi, 0.0) << "r = " << r;
-    EXPECT_LE(phi, upper) << "r = " << r;
+    EXPECT_GE(psi, 0.0) << "r = " << r;
+    EXPECT_LE(psi, upper) << "r = " << r;
     // Sweby's second-order part: at least minmod's min(r, 1) for r > 0.
     if (r > 0.0) {
-      EXPECT_GE(phi, std::min(r, 1.0)) << "r = " << r;
+      EXPECT_GE(psi, std::min(r, 1.0)) << "r = " << r;
     }
   }
-  EXPECT_EQ(TypeParam::slope(1.0, 1.0), 1.0);  // phi(1) = 1: exact on linear data
+  EXPECT_EQ(TypeParam::slope(1.0, 1.0), 1.0);  // psi(1) = 1: exact on linear data
   EXPECT_EQ(TypeParam::slope(0.125, 0.125), 0.125);
   EXPECT_EQ(TypeParam::slope(-3.0, -3.0), -3.0);
 }

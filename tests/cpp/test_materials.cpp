@@ -63,7 +63,7 @@ TEST(Materials, EachIsConservedAndTheStrataFollowTheRelease) {
 /// The final deposit of a result (materials.hpp Isochrons): depth of the deep, subcritical cells
 /// (u^2 < beta h) of the last snapshot.
 Eigen::ArrayXd final_deposit(const chute::Scenario& s, const chute::Result& r) {
-  const chute::SavageHutter p = chute::SavageHutter::from(s);
+  const chute::SavageHutter p = chute::physics_of(s);
   const Eigen::Index last = r.h.rows() - 1;
   const Eigen::ArrayXd h = r.h.row(last).transpose(), u = r.u.row(last).transpose();
   return (h > s.output.front_ratio * chute::depth_scale(s) && u * u < p.k_passive * p.g_normal * h).select(h, 0.0);

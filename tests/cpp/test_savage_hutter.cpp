@@ -1,5 +1,7 @@
-// Point-wise Savage-Hutter physics: earth pressure coefficients, the constants derived from a
-// scenario, flux and eigenvalues (against a finite-difference Jacobian), the friction projection.
+// Point-wise Savage-Hutter physics, the functions the scheme calls: earth pressure coefficients,
+// the constants derived from a scenario (physics_of), the Jacobian the predictor applies, flux and
+// eigenvalues (against a finite-difference Jacobian), the friction projection, the static hold and
+// the balanced state a wall keeps.
 #include "chute/savage_hutter.hpp"
 
 #include <gtest/gtest.h>
@@ -10,6 +12,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "chute/scenario.hpp"
 #include "support.hpp"
 
 using namespace chute;
@@ -59,9 +62,9 @@ TEST(EarthPressure, BedRougherThanInteriorThrows) {
   EXPECT_THROW(savage_hutter_k(radians(20.0), radians(45.0)), std::invalid_argument);
 }
 
-TEST(SavageHutterFrom, PaperDefaults) {
+TEST(PhysicsOf, PaperDefaults) {
   const Scenario s;  // 50 deg, phi 33, delta 22, Coulomb, net driving on
-  const SavageHutter p = SavageHutter::from(s);
+  const SavageHutter p = physics_of(s);
   const auto k = savage_hutter_k(radians(33.0), radians(22.0));
   const double zeta = radians(50.0);
   EXPECT_EQ(p.k_active, k.active);
@@ -90,7 +93,7 @@ TEST(SavageHutterPhysics, MonotoneRuleIsActiveForResolvedExtensionAtAnyRate) {
   EXPECT_TRUE(p.extends_at_centre(1.0, -1e-3));
   Scenario s;
   s.physics.k_switch = KSwitch::sign;
-  EXPECT_EQ(SavageHutter::from(s).k_switch, KSwitch::sign);
+  EXPECT_EQ(physics_of(s).k_switch, KSwitch::sign);
 }
 
 TEST(SavageHutterPhysics, ADryFrontExtendsWhereTheMaterialSpreadsOntoTheBed) {
@@ -104,73 +107,93 @@ TEST(SavageHutterPhysics, ADryFrontExtendsWhereTheMaterialSpreadsOntoTheBed) {
   EXPECT_EQ(p.rise(0.1, 0.5, 0.2, 0.25), -0.25); // wet cells: the velocity difference
 }
 
-TEST(SavageHutterFrom, EachOption) {
+TEST(PhysicsOf, EachOption) {
   Scenario s;
   s.channel.slope = 30.0;
   s.numerics.dry_ratio = 5e-4;  // 3e-5 m of the 6 cm opening
   const double zeta = radians(30.0);
 
   s.physics.earth_pressure = EarthPressure::hydrostatic;
-  SavageHutter p = SavageHutter::from(s);
+  SavageHutter p = physics_of(s);
   EXPECT_EQ(p.k_active, 1.0);
   EXPECT_EQ(p.k_passive, 1.0);
   EXPECT_EQ(p.h_dry, 3e-5);
 
   s.physics.earth_pressure = EarthPressure::fixed;
   s.physics.fixed_k = 0.42;
-  p = SavageHutter::from(s);
+  p = physics_of(s);
   EXPECT_EQ(p.k_active, 0.42);
   EXPECT_EQ(p.k_passive, 0.42);
 
   s.physics.friction = Friction::none;
-  p = SavageHutter::from(s);
+  p = physics_of(s);
   EXPECT_EQ(p.friction, 0.0);
   EXPECT_LT(rel(p.g_along, 9.81 * std::sin(zeta)), 1e-15);  // gravity still drives
 
   s.physics.friction = Friction::coulomb;
   s.physics.net_driving = false;  // the paper's s = 0
-  p = SavageHutter::from(s);
+  p = physics_of(s);
   EXPECT_EQ(p.g_along, 0.0);
   EXPECT_EQ(p.friction, 0.0);
   EXPECT_LT(rel(p.g_normal, 9.81 * std::cos(zeta)), 1e-15);  // pressure keeps g cos(zeta)
 
   s.physics.net_driving = true;
   s.physics.gravity = 1.62;
-  p = SavageHutter::from(s);
+  p = physics_of(s);
   EXPECT_LT(rel(p.g_normal, 1.62 * std::cos(zeta)), 1e-15);
   EXPECT_LT(rel(p.g_along, 1.62 * std::sin(zeta)), 1e-15);
   EXPECT_LT(rel(p.friction, 1.62 * std::cos(zeta) * std::tan(radians(22.0))), 1e-15);
 
   s.channel.slope = 0.0;
-  p = SavageHutter::from(s);
+  p = physics_of(s);
   EXPECT_EQ(p.g_along, 0.0);
   EXPECT_EQ(p.g_normal, 1.62);
 }
 
-TEST(SavageHutterPhysics, EigenvaluesAreThoseOfTheFluxJacobian) {
+// The Jacobian that the scheme's predictor applies (jacobian_times) is that of the flux, its
+// eigenvalues are eq. (1)'s wave speeds, and the CFL speeds (max_speed, and cfl_speed as the scheme
+// records it) bound them.
+TEST(SavageHutterPhysics, TheSchemesJacobianIsTheFluxJacobianWithTheseEigenvalues) {
   SavageHutter p;
   p.g_normal = 9.81 * std::cos(radians(40.0));
   struct Case { double h, m, k; };
   const std::vector<Case> cases = {{0.05, 0.01, 0.631}, {0.2, -0.3, 3.0559}, {1.0, 0.0, 1.0},
                                    {0.01, 0.05, 3.0559}, {0.3, 2.0, 0.42}, {2.5e-3, -1e-4, 1.7}};
   for (const Case& c : cases) {
-    Eigen::Matrix2d J;
-    const double eh = 1e-6 * c.h, em = 1e-6 * std::max(std::abs(c.m), c.h);
-    const auto fh_plus = p.flux(c.h + eh, c.m, c.k), fh_minus = p.flux(c.h - eh, c.m, c.k);
-    const auto fm_plus = p.flux(c.h, c.m + em, c.k), fm_minus = p.flux(c.h, c.m - em, c.k);
-    J << (fh_plus.mass - fh_minus.mass) / (2 * eh), (fm_plus.mass - fm_minus.mass) / (2 * em),
-        (fh_plus.momentum - fh_minus.momentum) / (2 * eh), (fm_plus.momentum - fm_minus.momentum) / (2 * em);
-    Eigen::EigenSolver<Eigen::Matrix2d> solver(J);
-    ASSERT_EQ(solver.info(), Eigen::Success);
-    Eigen::Vector2d lambda = solver.eigenvalues().real();
-    EXPECT_LT(solver.eigenvalues().imag().cwiseAbs().maxCoeff(), 1e-9);  // strictly hyperbolic
-    std::sort(lambda.data(), lambda.data() + 2);
-    const auto e = p.eigenvalues(c.h, c.m, c.k);
-    EXPECT_LT(rel(e.slow, lambda[0]), 1e-6) << c.h << " " << c.m << " " << c.k;
-    EXPECT_LT(rel(e.fast, lambda[1]), 1e-6) << c.h << " " << c.m << " " << c.k;
-    // and the CFL speed bounds both, with the larger K
     p.k_active = c.k, p.k_passive = 0.5 * c.k;
-    EXPECT_GE(p.max_speed(c.h, c.m / c.h) * (1 + 1e-15), std::max(std::abs(e.slow), std::abs(e.fast)));
+    for (const bool extending : {true, false}) {
+      const double k = p.k(extending);
+      Eigen::Matrix2d J;
+      const double eh = 1e-6 * c.h, em = 1e-6 * std::max(std::abs(c.m), c.h);
+      const auto fh_plus = p.flux(c.h + eh, c.m, extending), fh_minus = p.flux(c.h - eh, c.m, extending);
+      const auto fm_plus = p.flux(c.h, c.m + em, extending), fm_minus = p.flux(c.h, c.m - em, extending);
+      J << (fh_plus.mass - fh_minus.mass) / (2 * eh), (fm_plus.mass - fm_minus.mass) / (2 * em),
+          (fh_plus.momentum - fh_minus.momentum) / (2 * eh), (fm_plus.momentum - fm_minus.momentum) / (2 * em);
+      // A(w) dw for the unit differences: the columns of the scheme's Jacobian
+      const double u = p.velocity(c.h, c.m);
+      const auto column_h = p.jacobian_times(c.h, u, extending, 1.0, 0.0), column_m = p.jacobian_times(c.h, u, extending, 0.0, 1.0);
+      EXPECT_EQ(column_h.mass, 0.0);
+      EXPECT_EQ(column_m.mass, 1.0);
+      EXPECT_LE(std::abs(column_h.momentum - J(1, 0)), 1e-6 * (std::abs(J(1, 0)) + u * u)) << c.h << " " << c.m << " " << k;
+      EXPECT_LE(std::abs(column_m.momentum - J(1, 1)), 1e-6 * (std::abs(J(1, 1)) + std::abs(u))) << c.h << " " << c.m << " " << k;
+      Eigen::EigenSolver<Eigen::Matrix2d> solver(J);
+      ASSERT_EQ(solver.info(), Eigen::Success);
+      Eigen::Vector2d lambda = solver.eigenvalues().real();
+      EXPECT_LT(solver.eigenvalues().imag().cwiseAbs().maxCoeff(), 1e-9);  // strictly hyperbolic
+      std::sort(lambda.data(), lambda.data() + 2);
+      const auto e = p.eigenvalues(c.h, c.m, extending);
+      EXPECT_LT(rel(e.slow, lambda[0]), 1e-6) << c.h << " " << c.m << " " << k;
+      EXPECT_LT(rel(e.fast, lambda[1]), 1e-6) << c.h << " " << c.m << " " << k;
+      // the CFL speeds bound both, with the larger K
+      const double fastest = std::max(std::abs(e.slow), std::abs(e.fast));
+      EXPECT_GE(p.max_speed(c.h, u) * (1 + 1e-15), fastest);
+      EXPECT_LT(rel(p.cfl_speed(c.h, u), p.max_speed(c.h, u)), 1e-7);
+      // the Riemann invariants u -/+ 2 sqrt(beta h) with the larger beta
+      const auto invariants = p.riemann_invariants(c.h, u);
+      EXPECT_DOUBLE_EQ(invariants.upper - invariants.lower, 4.0 * p.celerity(c.h));
+      EXPECT_DOUBLE_EQ(invariants.upper + invariants.lower, 2.0 * u);
+    }
+    EXPECT_EQ(p.celerity(c.h), std::sqrt(p.beta(true) * c.h));  // K_active = K > K_passive = K/2 here: the larger
   }
 }
 
@@ -179,16 +202,19 @@ TEST(SavageHutterPhysics, FluxOfAStillLayerIsThePressure) {
   p.g_normal = 9.81 * std::cos(radians(25.0));
   for (double h : {1e-3, 0.06, 0.5})
     for (double k : {0.631, 1.0, 3.0559}) {
-      const auto f = p.flux(h, 0.0, k);
+      p.k_active = k;
+      const auto f = p.flux(h, 0.0, true);
       EXPECT_EQ(f.mass, 0.0);
       EXPECT_DOUBLE_EQ(f.momentum, 0.5 * k * p.g_normal * h * h);
-      const auto moving = p.flux(h, 0.3 * h, k);  // u = 0.3
+      EXPECT_EQ(f.momentum, p.pressure(true, h));
+      const auto moving = p.flux(h, 0.3 * h, true);  // u = 0.3
       EXPECT_DOUBLE_EQ(moving.mass, 0.3 * h);
       EXPECT_DOUBLE_EQ(moving.momentum, 0.09 * h + 0.5 * k * p.g_normal * h * h);
     }
   // Dry: u := 0, no advective flux.
   EXPECT_EQ(p.velocity(0.5 * p.h_dry, 1.0), 0.0);
-  EXPECT_DOUBLE_EQ(p.flux(0.5 * p.h_dry, 1e-9, 1.0).momentum, 0.5 * p.g_normal * 0.25 * p.h_dry * p.h_dry);
+  p.k_passive = 1.0;
+  EXPECT_DOUBLE_EQ(p.flux(0.5 * p.h_dry, 1e-9, false).momentum, 0.5 * p.g_normal * 0.25 * p.h_dry * p.h_dry);
 }
 
 TEST(SavageHutterPhysics, FrictionProjectionNeverReversesTheMotion) {
@@ -196,7 +222,7 @@ TEST(SavageHutterPhysics, FrictionProjectionNeverReversesTheMotion) {
   const std::vector<double> impulses = {0.0, 1e-12, 0.1, 0.25, 1.0, 10.0};
   for (double m : momenta)
     for (double d : impulses) {
-      const double r = SavageHutter::apply_friction(m, d);
+      const double r = SavageHutter::project_friction(m, d);
       EXPECT_GE(r * m, 0.0) << m << " " << d;           // never changes sign
       EXPECT_LE(std::abs(r), std::abs(m)) << m << " " << d;  // never accelerates
       if (std::abs(m) <= d) {
@@ -205,7 +231,58 @@ TEST(SavageHutterPhysics, FrictionProjectionNeverReversesTheMotion) {
         EXPECT_DOUBLE_EQ(std::abs(r), std::abs(m) - d) << m << " " << d;
       }
     }
-  EXPECT_EQ(SavageHutter::apply_friction(0.25, 0.25), 0.0);
-  EXPECT_EQ(SavageHutter::apply_friction(-0.25, 0.25), 0.0);
-  EXPECT_EQ(SavageHutter::apply_friction(1.5, 0.0), 1.5);
+  EXPECT_EQ(SavageHutter::project_friction(0.25, 0.25), 0.0);
+  EXPECT_EQ(SavageHutter::project_friction(-0.25, 0.25), 0.0);
+  EXPECT_EQ(SavageHutter::project_friction(1.5, 0.0), 1.5);
+}
+
+// The static hold (SavageHutter::holds): cells at rest on a slope are held where friction exceeds
+// gravity less the pressure gradient for some K in [K_act, K_pass], and a moving pair only when the
+// step's friction can stop both. The balanced gradients are that range; without friction and with
+// one K the lake at rest, dh/dx = tan(zeta)/K.
+TEST(SavageHutterPhysics, StaticHoldAndBalancedGradients) {
+  Scenario s;
+  s.channel.slope = 15.0;  // below delta = 22 deg: a flat layer at rest stays
+  const SavageHutter p = physics_of(s, 0.1);
+  const double yield = CoulombFriction::yield(p), dt = 1e-3, dx = 0.01;
+  EXPECT_EQ(yield, p.friction);
+  EXPECT_TRUE(p.holds(0.05, 0.0, 0.05, 0.0, dt, dx, yield));
+  EXPECT_FALSE(p.holds(0.05, 0.0, 0.05, 0.0, dt, dx, 0.0));  // no friction: gravity moves it
+  const double stoppable = (yield - p.g_along) * dt;            // m/s the step's friction can take
+  EXPECT_TRUE(p.holds(0.05, 0.99 * stoppable * 0.05, 0.05, 0.0, dt, dx, yield));
+  EXPECT_FALSE(p.holds(0.05, 1.01 * stoppable * 0.05, 0.05, 0.0, dt, dx, yield));
+  EXPECT_TRUE(p.holds(0.0, 0.0, 0.0, 0.0, dt, dx, 0.0));  // two dry cells at rest exchange nothing
+
+  // a surface rising downslope by the balanced bounds is (just) held, beyond them not
+  const auto range = p.balanced_gradients(yield);
+  ASSERT_LT(range.lower, range.upper);
+  for (const double gradient : {range.lower, range.upper}) {
+    EXPECT_TRUE(p.holds(0.05, 0.0, 0.05 + gradient * dx * (1 - 1e-9), 0.0, dt, dx, yield)) << gradient;
+    EXPECT_FALSE(p.holds(0.05, 0.0, 0.05 + gradient * dx * (1 + 1e-6) + std::copysign(1e-12, gradient), 0.0, dt, dx, yield))
+        << gradient;
+  }
+  SavageHutter lake = p;
+  lake.k_active = lake.k_passive = 1.0;
+  const auto level = lake.balanced_gradients(0.0);
+  EXPECT_DOUBLE_EQ(level.lower, std::tan(radians(15.0)));
+  EXPECT_EQ(level.lower, level.upper);
+  // a wall holds what gravity pushes into it, and what friction holds against the pull away
+  EXPECT_TRUE(p.wall_holds(0.0, 0.0, +1.0, 0.0));
+  EXPECT_FALSE(p.wall_holds(0.0, 0.0, -1.0, 0.0));
+  EXPECT_TRUE(p.wall_holds(0.0, 0.0, -1.0, yield));
+  EXPECT_FALSE(p.wall_holds(1e-9, 0.0, +1.0, yield));
+}
+
+// The source step is gravity, then the friction law's projection: it stops a layer, never reverses it.
+TEST(SavageHutterPhysics, SourceStepIsGravityThenTheFrictionProjection) {
+  Scenario s;
+  s.channel.slope = 15.0;
+  const SavageHutter p = physics_of(s, 0.1);
+  const double h = 0.05, dt = 1e-3;
+  for (const double m : {-0.1, -1e-5, 0.0, 1e-5, 0.1}) {
+    const double driven = m + dt * p.g_along * h;
+    EXPECT_EQ(source_step<CoulombFriction>(p, m, dt, h), SavageHutter::project_friction(driven, dt * p.friction * h)) << m;
+    EXPECT_GE(source_step<CoulombFriction>(p, m, dt, h) * driven, 0.0) << m;
+  }
+  EXPECT_EQ(source_step<CoulombFriction>(p, 1e-5, dt, h), 0.0);  // friction exceeds gravity here: it stops
 }

@@ -91,7 +91,7 @@ TEST(PaperCase, MassBalanceGateSnapshotsAndFront) {
   // the flow behind it. With the gate state and K_act (c_s = sqrt(K_act g cos(zeta) h_s) = 0.489 m/s),
   //   2 m = (u_s + 2 c_s) t + a t^2 / 2   gives t = 0.666 s.
   // Measured (front_depth 1e-4): 0.639 / 0.663 / 0.682 / 0.689 s on 200 / 400 / 800 / 1600 cells.
-  const SavageHutter p = SavageHutter::from(s);
+  const SavageHutter p = physics_of(s);
   const double a = p.g_along - p.friction, c_s = std::sqrt(p.k_active * p.g_normal * s.inflow.depth);
   const double b = s.inflow.velocity + 2.0 * c_s;
   const double t_hydraulic = (-b + std::sqrt(b * b + 2.0 * a * s.channel.length)) / a;

@@ -67,7 +67,7 @@ TEST(ReflectedBoreKJump, ActiveStreamPassiveJumpFollowsTheOneKRelation) {
     s.output.t_end = t + 0.01, s.output.times = {t - 0.01, t, t + 0.01};
     const Result r = simulate(s);
     ASSERT_TRUE(r.complete) << r.message;
-    const SavageHutter p = SavageHutter::from(s);
+    const SavageHutter p = physics_of(s);
     const double dx = s.channel.length / n, beta_pass = p.k_passive * p.g_normal, beta_act = p.k_active * p.g_normal;
     // the shock: from its steepest rise outwards until the depth gradient is back to 2 % of it, two
     // cells more; its position where h crosses the mean of the two sides
@@ -215,7 +215,7 @@ TEST(LakeAtRest, InclinedBedOneStepBalancedToRoundOffUpToTheWalls) {
       const double dx = 1.0 / 200, tz = std::tan(radians(zeta));
       State w(200, dx);
       for (int j = 0; j < 200; ++j) w.h[w.first() + j] = 0.6 + tz * w.centre(j);
-      const SavageHutter p = SavageHutter::from(s);
+      const SavageHutter p = physics_of(s);
       const State w0 = w;
       with_limiter(std::string(name), [&](auto limiter) {
         CentralScheme<decltype(limiter)>(p, 200).step(w, 0.4 * dx / p.max_speed(w.h.maxCoeff(), 0.0), End{}, End{});
@@ -448,7 +448,7 @@ TEST(FrictionalDeposit, AgainstAWallComesToRest) {
         if (j + 1 < n && r.h(0, j) > 1e-3)
           lo = std::min(lo, (r.h(0, j + 1) - r.h(0, j)) / dx), hi = std::max(hi, (r.h(0, j + 1) - r.h(0, j)) / dx);
       }
-      const SavageHutter p = SavageHutter::from(s);
+      const SavageHutter p = physics_of(s);
       const double s_lo = (p.g_along - p.friction) / (p.k_passive * p.g_normal);
       const double s_hi = (p.g_along + p.friction) / (p.k_active * p.g_normal);
       std::printf("[ deposit %2.0f deg %-8s] max|u| at 8 s: %.1e m/s (h > 1 mm), %.1e m/s (h > 10 um); dh/dx %.3f ... %.3f "

@@ -2,7 +2,8 @@
 /// avalanches by Tai et al. (2002) and Pudasaini & Kroener (2008, sec. II), in its non-staggered form
 /// (Jiang et al. 1998): a predictor at the half step, the staggered corrector over [x_j, x_j+1],
 /// then the cell averages of the staggered reconstruction back on the fixed cell centres.
-/// Templated on the TVD limiter; knows nothing of files, scenarios or time loops.
+/// Templated on the TVD limiter and the bed friction law; the point-wise physics is the equation
+/// object's (savage_hutter.hpp), which the loops call. Knows nothing of files, scenarios or time loops.
 #pragma once
 
 #include <Eigen/Core>
@@ -22,14 +23,13 @@ struct EndTransfer {
   double downstream = 0.0;
 };
 
-template <class Limiter>
+template <class Limiter, class FrictionLaw = CoulombFriction>
 class CentralScheme {
  public:
-  CentralScheme(const SavageHutter& physics, int cells)
-      : sh_(physics), n_(cells), beta_active_(physics.k_active * physics.g_normal),
-        beta_passive_(physics.k_passive * physics.g_normal) {
+  CentralScheme(const SavageHutter& physics, int cells) : sh_(physics), n_(cells) {
     const int p = cells + 2 * State::ghosts;
-    for (auto* a : {&dh_, &dm_, &hp_, &up_, &flux_, &hs_, &ms_, &dhs_, &dms_, &phi_, &h_new_, &m_new_, &held_, &rise_})
+    for (auto* a : {&dh_, &dm_, &hp_, &up_, &centre_transfer_, &hs_, &ms_, &dhs_, &dms_, &interface_transfer_, &h_new_,
+                    &m_new_, &held_, &rise_})
       a->setZero(p);
   }
 
@@ -51,7 +51,7 @@ class CentralScheme {
 
   /// Depth moved through the interfaces x_{i-1/2}, i = 0..cells, during the last step, per dx
   /// (positive downstream): the fluxes that materials are transported with.
-  auto interface_flux() const { return phi_.segment(State::ghosts - 1, n_ + 1); }
+  auto interface_flux() const { return interface_transfer_.segment(State::ghosts - 1, n_ + 1); }
 
   /// Largest |u| + sqrt(beta h) over the interior after the last step (or after `measure`); NaN if
   /// some cell's depth or velocity is NaN or infinite.
@@ -65,20 +65,22 @@ class CentralScheme {
  private:
   // Padded indices: cell i; staggered cell k spans the centres of cells k and k+1 (x_{k+1/2}).
 
-  /// Static friction (Coulomb at rest): at rest the earth pressure coefficient may take any value
-  /// between K_act and K_pass, as the friction force any value within its bound. The control volume
-  /// [x_k, x_k+1] between two cells at rest is held when, for some K in [K_act, K_pass],
-  /// |g sin(zeta) - K g cos(zeta) (h_k+1 - h_k)/dx| <= g cos(zeta) tan(delta). Through a held
+  /// Static friction (SavageHutter::holds): at rest the earth pressure coefficient may take any
+  /// value between K_act and K_pass, as the friction force any value within its bound. The control
+  /// volume [x_k, x_k+1] between two cells at rest is held when, for some K in [K_act, K_pass],
+  /// |g sin(zeta) - K g cos(zeta) (h_k+1 - h_k)/dx| <= the friction law's yield (Coulomb:
+  /// g cos(zeta) tan(delta)). Through a held
   /// interface no mass moves, and a cell whose two interfaces are held stays exactly at rest: this
-  /// keeps a deposit free of the scheme's numerical diffusion. A wall holds what it pushes into; two
-  /// dry neighbours exchange nothing. The interior interfaces are decided in the predictor's loop,
-  /// the two ends here.
+  /// keeps a deposit free of the scheme's numerical diffusion. A wall holds what it pushes into
+  /// (SavageHutter::wall_holds); two dry neighbours exchange nothing. The interior interfaces are
+  /// decided in the predictor's loop, the two ends here.
   void hold_ends(const State& w, const End& upstream, const End& downstream) {
     const double* m = w.m.data();
     double* held = held_.data();
+    const double yield = FrictionLaw::yield(sh_);
     const auto end_interface = [&](const End& e, int k, double into) {
       if (e.type == End::Type::gate || e.type == End::Type::gate_state) held[k] = 0.0;
-      if (e.type == End::Type::wall) held[k] = m[k] == 0.0 && m[k + 1] == 0.0 && into * sh_.g_along >= -sh_.friction;
+      if (e.type == End::Type::wall) held[k] = sh_.wall_holds(m[k], m[k + 1], into, yield);
     };
     end_interface(upstream, State::ghosts - 1, -1.0);
     end_interface(downstream, State::ghosts + n_ - 1, +1.0);
@@ -86,28 +88,26 @@ class CentralScheme {
 
   /// The depth rise per cell (h_j+1 - h_j) of the balanced state whose deviation a wall mirrors (see
   /// fill_ghosts): the interior's own rise at the wall, brought into the range that the static hold
-  /// can keep at rest, |g sin(zeta) - K g cos(zeta) dh/dx| <= g cos(zeta) tan(delta) for some K in
-  /// [K_act, K_pass]. Without friction and with one K this is the lake at rest, dh/dx = tan(zeta)/K,
-  /// whatever the interior: the wall is then well balanced. 0 (the plain mirror) at a dry wall cell.
+  /// can keep at rest (SavageHutter::balanced_gradients). Without friction and with one K this is
+  /// the lake at rest, dh/dx = tan(zeta)/K, whatever the interior: the wall is then well balanced.
+  /// 0 (the plain mirror) at a dry wall cell.
   double wall_rise(const State& w, const End& end, bool upstream) const {
     if (end.type != End::Type::wall) return 0.0;
     const int edge = upstream ? w.first() : w.end() - 1;
     if (w.h[edge] <= sh_.h_dry) return 0.0;
     const double rise = upstream ? w.h[edge + 1] - w.h[edge] : w.h[edge] - w.h[edge - 1];
-    const double pushed = sh_.g_along - sh_.friction, held = sh_.g_along + sh_.friction;  // per unit mass
-    const double lo = pushed / (pushed >= 0.0 ? beta_passive_ : beta_active_);
-    const double hi = held / (held >= 0.0 ? beta_active_ : beta_passive_);
-    return std::clamp(rise, std::min(lo, hi) * w.dx, std::max(lo, hi) * w.dx);
+    const auto balanced = sh_.balanced_gradients(FrictionLaw::yield(sh_));
+    return std::clamp(rise, balanced.lower * w.dx, balanced.upper * w.dx);
   }
 
   /// A wall is the mirror line of the flow's deviation from the balanced state: ghost values are the
   /// mirror images of the half-step values (h even about the balanced profile rising by `rise` per
-  /// cell; u and the mass flux odd), gravity included.
+  /// cell; u and the centre transfer odd), gravity included.
   void mirror_predicted(int edge, int outward, double rise) {
     for (int k = 1; k <= State::ghosts - 1; ++k) {
       const int ghost = edge + outward * k, image = edge - outward * (k - 1);
       hp_[ghost] = std::max(hp_[image] + outward * (2 * k - 1) * rise, 0.0);
-      up_[ghost] = -up_[image], flux_[ghost] = -flux_[image];
+      up_[ghost] = -up_[image], centre_transfer_[ghost] = -centre_transfer_[image];
     }
   }
 
@@ -119,8 +119,10 @@ class CentralScheme {
     hs_[ghost] = std::max(hs_[image] + outward * 2 * rise, 0.0), ms_[ghost] = -ms_[image];
   }
 
-  /// Limited differences and the half-step values w_i^{n+1/2} = w_i - (lambda/2) A(w_i) dw_i + (dt/2) s,
-  /// with the Jacobian A = [[0, 1], [beta h - u^2, 2u]] and friction applied as a projection.
+  /// Limited differences and the half-step values w_i^{n+1/2} = w_i - (lambda/2) A(w_i) dw_i + (dt/2) s
+  /// (Nessyahu & Tadmor 1990; Tai et al. 2002), with the Jacobian A of eq. (1)'s flux
+  /// (SavageHutter::jacobian_times) and the source s h as gravity and a friction projection
+  /// (source_step). Decides the static hold of the interior interfaces on the way.
   void predictor(const State& w, double dt, double lambda) {
     const double* __restrict h = w.h.data();
     const double* __restrict m = w.m.data();
@@ -129,74 +131,58 @@ class CentralScheme {
     double* __restrict dm = dm_.data();
     double* __restrict hp = hp_.data();
     double* __restrict up = up_.data();
-    double* __restrict flux = flux_.data();
-    const double beta_act = beta_active_, beta_pass = beta_passive_;
-    const double gravity = 0.5 * dt * sh_.g_along, friction = 0.5 * dt * sh_.friction, h_dry = sh_.h_dry;
+    double* __restrict centre_transfer = centre_transfer_.data();
     double* __restrict held = held_.data();
-    const double act = sh_.k_active * sh_.g_normal / w.dx, pass = sh_.k_passive * sh_.g_normal / w.dx;
-    const double along = sh_.g_along, bound = sh_.friction;
-    const int last = static_cast<int>(w.h.size()) - 1;
     double* __restrict rises = rise_.data();
+    const SavageHutter sh = sh_;  // a local copy: no store in the loops can alias it
+    const double half_dt = 0.5 * dt, yield = FrictionLaw::yield(sh), dx = w.dx;
+    const int last = static_cast<int>(w.h.size()) - 1;
 #pragma omp simd
-    for (int i = 0; i < last; ++i) rises[i] = sh_.rise(h[i], u[i], h[i + 1], u[i + 1]);  // across x_{i+1/2}
+    for (int i = 0; i < last; ++i) rises[i] = sh.rise(h[i], u[i], h[i + 1], u[i + 1]);  // across x_{i+1/2}
 #pragma omp simd
     for (int i = 1; i < last; ++i) {
-      // static hold of the interface x_{i+1/2} (see hold_ends): the driving force per unit mass over
-      // K in [K_act, K_pass] spans [lo, hi]; held if friction, with the least driving force of that
-      // range, brings both cells to rest within this step (for cells at rest: if the range meets
-      // the friction bound). Bitwise & and | keep the loop branch-free.
-      const double rise = h[i + 1] - h[i];
-      const double lo = along - std::max(act * rise, pass * rise), hi = along - std::min(act * rise, pass * rise);
-      const double least = lo > 0.0 ? lo : hi < 0.0 ? -hi : 0.0;  // smallest |driving force| over the range
-      const double stoppable = (bound - least) * dt;                // m/s friction can take beyond it
-      const bool stops_here = std::abs(m[i]) <= stoppable * h[i], stops_next = std::abs(m[i + 1]) <= stoppable * h[i + 1];
-      const bool stops = stops_here & stops_next;
-      const bool rest = (m[i] == 0.0) & (m[i + 1] == 0.0), dry = (h[i] <= h_dry) & (h[i + 1] <= h_dry);
-      held[i] = (rest & dry) | (stops & (stoppable >= 0.0)) ? 1.0 : 0.0;
+      held[i] = sh.holds(h[i], m[i], h[i + 1], m[i + 1], dt, dx, yield) ? 1.0 : 0.0;  // interface x_{i+1/2}
 
       // limited differences; first order next to a dry cell, so that no limiter steepens a front
       // onto the dry bed beyond the model's characteristic speed (docs/physics.md, "Fronts")
-      const double wet = ((h[i - 1] > h_dry) & (h[i + 1] > h_dry)) ? 1.0 : 0.0;
+      const double wet = ((h[i - 1] > sh.h_dry) & (h[i + 1] > sh.h_dry)) ? 1.0 : 0.0;
       dh[i] = wet * Limiter::slope(h[i] - h[i - 1], h[i + 1] - h[i]);
       dm[i] = wet * Limiter::slope(m[i] - m[i - 1], m[i + 1] - m[i]);
-      const bool extends = sh_.extends_at_centre(rises[i - 1], rises[i]);
-      const double beta = extends ? beta_act : beta_pass;
-      const double h_half = std::max(h[i] - 0.5 * lambda * dm[i], 0.0);
-      const double m_trial =
-          m[i] - 0.5 * lambda * ((beta * h[i] - u[i] * u[i]) * dh[i] + 2.0 * u[i] * dm[i]) + gravity * h[i];
-      const double m_half = h_half > h_dry ? SavageHutter::apply_friction(m_trial, friction * h[i]) : 0.0;
+      const bool extends = sh.extends_at_centre(rises[i - 1], rises[i]);
+      const auto change = sh.jacobian_times(h[i], u[i], extends, dh[i], dm[i]);  // A(w_i) dw_i
+      const double h_half = std::max(h[i] - 0.5 * lambda * change.mass, 0.0);
+      const double m_half =
+          h_half > sh.h_dry ? source_step<FrictionLaw>(sh, m[i] - 0.5 * lambda * change.momentum, half_dt, h[i]) : 0.0;
       hp[i] = h_half;
-      up[i] = m_half / std::max(h_half, h_dry);  // m_half = 0 on dry cells
-      flux[i] = lambda * m_half;  // mass through the centre x_i over the step, per dx
+      up[i] = m_half / std::max(h_half, sh.h_dry);  // m_half = 0 on dry cells
+      centre_transfer[i] = lambda * m_half;         // depth moved through the centre x_i over the step, per dx
     }
   }
 
-  /// Momentum of staggered cell k before friction: the average of the reconstruction over
+  /// Momentum of staggered cell k before its source: the average of the reconstruction over
   /// [x_k, x_k+1] minus the advective flux difference at the half step, minus the pressure
   /// K_{k+1/2} g cos(zeta) hbar (h_{k+1} - h_k) = K d(g cos(zeta) h^2/2) with ONE K for the control
-  /// volume (the Savage-Hutter form: a switch of K between cells of equal depth exerts no force),
-  /// plus gravity on the trapezoidal mean depth hbar. Raw pointers, so that the loop vectorises.
+  /// volume (the Savage-Hutter form of eq. (1): a switch of K between cells of equal depth exerts no
+  /// force); the source acts on the trapezoidal mean depth hbar. Raw pointers, so that the loop
+  /// vectorises.
   struct Staggered {
-    const SavageHutter* sh;
-    const double *rises, *m, *u, *dm, *hp, *up, *flux;  // rises: SavageHutter::rise across x_{k+1/2}
-    double beta_active, beta_passive, lambda, gravity;  // gravity: dt g sin(zeta)
+    SavageHutter sh;
+    const double *rises, *m, *dm, *hp, *up, *centre_transfer;  // rises: SavageHutter::rise across x_{k+1/2}
+    double lambda;
     /// SavageHutter::extends for this control volume [x_k, x_k+1].
-    bool extends(int k) const {
-      return sh->extends(rises[k - 1], rises[k], rises[k + 1]);
-    }
-    double trial_momentum(int k) const {
-      const double hbar = 0.5 * (hp[k] + hp[k + 1]);
-      const double beta = extends(k) ? beta_active : beta_passive;
-      return 0.5 * (m[k] + m[k + 1]) + 0.125 * (dm[k] - dm[k + 1]) - (flux[k + 1] * up[k + 1] - flux[k] * up[k]) -
-             lambda * beta * hbar * (hp[k + 1] - hp[k]) + gravity * hbar;
+    bool extends(int k) const { return sh.extends(rises[k - 1], rises[k], rises[k + 1]); }
+    double mean_depth(int k) const { return 0.5 * (hp[k] + hp[k + 1]); }  // hbar
+    double momentum_before_source(int k) const {
+      return 0.5 * (m[k] + m[k + 1]) + 0.125 * (dm[k] - dm[k + 1]) -
+             (centre_transfer[k + 1] * up[k + 1] - centre_transfer[k] * up[k]) -
+             lambda * sh.beta(extends(k)) * mean_depth(k) * (hp[k + 1] - hp[k]);
     }
   };
-  Staggered staggered(const State& w, double dt, double lambda) const {
-    return {&sh_, rise_.data(), w.m.data(), w.u.data(), dm_.data(), hp_.data(), up_.data(), flux_.data(), beta_active_, beta_passive_,
-            lambda, dt * sh_.g_along};
+  Staggered staggered(const State& w, double lambda) const {
+    return {sh_, rise_.data(), w.m.data(), dm_.data(), hp_.data(), up_.data(), centre_transfer_.data(), lambda};
   }
 
-  /// Staggered depth and momentum at t + dt; if a depth would go negative, the centre fluxes are
+  /// Staggered depth and momentum at t + dt; if a depth would go negative, the centre transfers are
   /// limited and the cells recomputed.
   void staggered_corrector(const State& w, double dt, double lambda) {
     const int first = 1, last = n_ + 2 * State::ghosts - 2;  // staggered cells with both neighbours predicted
@@ -206,69 +192,59 @@ class CentralScheme {
     }
   }
 
+  /// The depth of staggered cell k's reconstruction over [x_k, x_k+1] at t^n (before the centre
+  /// transfers): the average of the two half cells.
+  double staggered_content(const State& w, int k) const {
+    return 0.5 * (w.h[k] + w.h[k + 1]) + 0.125 * (dh_[k] - dh_[k + 1]);
+  }
+
   /// Returns whether some staggered depth came out negative.
   bool corrector_pass(const State& w, double dt, double lambda, int first, int last) {
     const double* __restrict h = w.h.data();
     const double* __restrict dh = dh_.data();
-    const double* __restrict hp = hp_.data();
-    const double* __restrict flux = flux_.data();
+    const double* __restrict centre_transfer = centre_transfer_.data();
     double* __restrict hs = hs_.data();
     double* __restrict ms = ms_.data();
-    const Staggered cell = staggered(w, dt, lambda);
-    const double friction = dt * sh_.friction, h_dry = sh_.h_dry;
+    const Staggered cell = staggered(w, lambda);
+    const double h_dry = sh_.h_dry;
     int negative = 0;
 #pragma omp simd reduction(| : negative)
     for (int k = first; k < last; ++k) {
-      hs[k] = 0.5 * (h[k] + h[k + 1]) + 0.125 * (dh[k] - dh[k + 1]) - (flux[k + 1] - flux[k]);
+      // the staggered average of cells k, k+1 minus the depth moved through their centres
+      hs[k] = 0.5 * (h[k] + h[k + 1]) + 0.125 * (dh[k] - dh[k + 1]) - (centre_transfer[k + 1] - centre_transfer[k]);
       negative |= hs[k] < 0.0;
-      const double m_star = SavageHutter::apply_friction(cell.trial_momentum(k), friction * 0.5 * (hp[k] + hp[k + 1]));
+      const double m_star = source_step<FrictionLaw>(cell.sh, cell.momentum_before_source(k), dt, cell.mean_depth(k));
       ms[k] = std::max(hs[k], 0.0) > h_dry ? m_star : 0.0;
     }
     return negative != 0;
   }
 
   /// Rarely needed: where a staggered cell would lose more mass through the centres than its
-  /// reconstruction holds, its outgoing centre fluxes are scaled down (conservative, exact h >= 0).
+  /// reconstruction holds, its outgoing centre transfers are scaled down (keep_depth_positive).
   void keep_staggered_depth_positive(const State& w, int first, int last) {
-    const double* h = w.h.data();
-    for (int sweep = 0; sweep < last - first + 1; ++sweep) {
-      bool changed = false;
-      for (int k = first; k < last; ++k) {
-        if (hs_[k] >= 0.0) continue;
-        const double content = 0.5 * (h[k] + h[k + 1]) + 0.125 * (dh_[k] - dh_[k + 1]);
-        const double in = std::max(flux_[k], 0.0) + std::max(-flux_[k + 1], 0.0);
-        const double out = std::max(-flux_[k], 0.0) + std::max(flux_[k + 1], 0.0);
-        const double scale = out > 0.0 ? std::clamp((std::max(content, 0.0) + in) / out, 0.0, 1.0) : 0.0;
-        if (flux_[k] < 0.0) flux_[k] *= scale;
-        if (flux_[k + 1] > 0.0) flux_[k + 1] *= scale;
-        for (int j = std::max(first, k - 1); j <= std::min(last - 1, k + 1); ++j)
-          hs_[j] = 0.5 * (h[j] + h[j + 1]) + 0.125 * (dh_[j] - dh_[j + 1]) - (flux_[j + 1] - flux_[j]);
-        hs_[k] = std::max(hs_[k], 0.0);  // what is left is round-off
-        changed = true;
-      }
-      if (!changed) break;
-    }
+    keep_depth_positive(hs_.data(), centre_transfer_.data(), 0, first, last, [&](int k) { return staggered_content(w, k); });
   }
 
   /// Back to the cell centres: cell i is the right half of staggered cell i-1 and the left half of
   /// staggered cell i. Momentum is the average of the staggered reconstruction (exact zeros stay
-  /// zero); depth is updated in flux form h_i - (Phi_i - Phi_{i-1}) through the interfaces x_{i+1/2},
-  /// which lets the ends prescribe exact volumes and keeps a deposit held by friction exactly at rest.
+  /// zero); depth is updated in flux form h_i - (T_i - T_{i-1}) with the transfers T_i through the
+  /// interfaces x_{i+1/2}, which lets the ends prescribe exact volumes and keeps a deposit held by
+  /// friction exactly at rest.
   EndTransfer project(State& w, double dt, double lambda, const End& upstream, const End& downstream) {
     const int g = State::ghosts, first = g, end = g + n_;
     const double* __restrict h = w.h.data();
     const double* __restrict dh = dh_.data();
-    const double* __restrict flux = flux_.data();
+    const double* __restrict centre_transfer = centre_transfer_.data();
     const double* __restrict hs = hs_.data();
     const double* __restrict ms = ms_.data();
     double* __restrict dhs = dhs_.data();
     double* __restrict dms = dms_.data();
-    double* __restrict phi = phi_.data();
+    double* __restrict interface_transfer = interface_transfer_.data();
     double* __restrict h_new = h_new_.data();
     const double* __restrict held = held_.data();
     const double* __restrict u = w.u.data();
     const double* __restrict m = w.m.data();
-    const double h_dry = sh_.h_dry, stop = dt * sh_.friction;  // the speed friction takes in a step
+    const double h_dry = sh_.h_dry, stop = dt * FrictionLaw::yield(sh_);  // the speed friction takes from a resting cell in a step
 #pragma omp simd
     for (int k = first - 1; k < end; ++k) {
       const double wet = ((hs[k - 1] > h_dry) & (hs[k + 1] > h_dry)) ? 1.0 : 0.0;  // first order at a dry front
@@ -276,7 +252,7 @@ class CentralScheme {
       dms[k] = wet * Limiter::slope(ms[k] - ms[k - 1], ms[k + 1] - ms[k]);
       // mass through x_{k+1/2}: the part of staggered cell k right of it, less what was there, plus
       // what left through the centre x_{k+1}
-      const double through = 0.5 * hs[k] + 0.125 * dhs[k] - (0.5 * h[k + 1] - 0.125 * dh[k + 1]) + flux[k + 1];
+      const double through = 0.5 * hs[k] + 0.125 * dhs[k] - (0.5 * h[k + 1] - 0.125 * dh[k + 1]) + centre_transfer[k + 1];
       // no mass against the flow: where both neighbours move the same way (or one of them rests,
       // |u| <= the speed friction takes in a step), the staggered averaging's diffusion may slow the
       // transfer but not reverse it; into a resting wet cell the moving one delivers at least its own
@@ -288,18 +264,18 @@ class CentralScheme {
       const double into_rest_down = (rests_next & (h[k + 1] > h_dry)) ? lambda * m[k] : 0.0;
       const double into_rest_up = (rests_here & (h[k] > h_dry)) ? lambda * m[k + 1] : 0.0;
       const double along = down ? std::max(through, into_rest_down) : up ? std::min(through, into_rest_up) : through;
-      phi[k] = held[k] != 0.0 ? 0.0 : along;
+      interface_transfer[k] = held[k] != 0.0 ? 0.0 : along;
     }
     const double gate_momentum = impose_end(w, upstream, first - 1, dt, lambda) + impose_end(w, downstream, end - 1, dt, lambda);
     int negative = 0;
 #pragma omp simd reduction(| : negative)
     for (int i = first; i < end; ++i) {
-      h_new[i] = h[i] - (phi[i] - phi[i - 1]);
+      h_new[i] = h[i] - (interface_transfer[i] - interface_transfer[i - 1]);
       negative |= h_new[i] < 0.0;
     }
-    if (negative) keep_depth_positive(w, first, end);
+    if (negative) keep_depth_positive(h_new, interface_transfer_.data(), -1, first, end, [&](int i) { return w.h[i]; });
     commit(w, dt, gate_momentum);
-    return {phi[first - 1] * w.dx, -phi[end - 1] * w.dx};
+    return {interface_transfer[first - 1] * w.dx, -interface_transfer[end - 1] * w.dx};
   }
 
   /// Makes the new cell values the state and records the wave speeds: momentum is the average of the
@@ -314,17 +290,18 @@ class CentralScheme {
     const double* __restrict held = held_.data();
     double* __restrict m_new = m_new_.data();
     double* __restrict u = w.u.data();
-    const double h_dry = sh_.h_dry, beta_max = std::max(sh_.k_active, sh_.k_passive) * sh_.g_normal;
+    const SavageHutter sh = sh_;  // a local copy: no store in the loops can alias it
+    const double h_dry = sh.h_dry;
     // Riemann invariants u -/+ 2 sqrt(beta h) of the old state (beta the larger, passive one), the
     // bounds of the invariant domain (docs/physics.md, "Fronts"); hp_ and up_ are free by now
     double* __restrict upper = hp_.data();
     double* __restrict lower = up_.data();
     const double* __restrict h = w.h.data();
-    const double gain = dt * std::abs(sh_.g_along);  // the most gravity can add in a step
+    const double gain = dt * std::abs(sh.g_along);  // the most gravity can add in a step
 #pragma omp simd
     for (int i = first - 2; i <= end + 1; ++i) {
-      const double c2 = 2.0 * std::sqrt(beta_max * h[i]);
-      upper[i] = u[i] + c2, lower[i] = u[i] - c2;
+      const auto invariants = sh.riemann_invariants(h[i], u[i]);
+      upper[i] = invariants.upper, lower[i] = invariants.lower;
     }
     double fastest = 0.0, total = 0.0;
 #pragma omp simd reduction(max : fastest) reduction(+ : total)
@@ -333,16 +310,14 @@ class CentralScheme {
       m_new[i] = h_new[i] > h_dry ? m + (i == first ? gate_momentum : 0.0) : 0.0;
       const double hi = std::max({upper[i - 2], upper[i - 1], upper[i], upper[i + 1], upper[i + 2]}) + gain;
       const double lo = std::min({lower[i - 2], lower[i - 1], lower[i], lower[i + 1], lower[i + 2]}) - gain;
-      const double c2 = 2.0 * std::sqrt(beta_max * h_new[i]);
+      const double c2 = 2.0 * sh.celerity(h_new[i]);
       const double v = m_new[i] / std::max(h_new[i], h_dry);
       // the new state inside the invariant domain u + 2c <= hi, u - 2c >= lo of its stencil: the
       // speed is reduced (never reversed) where a thin cell would outrun the characteristics
       const double bounded = v > 0.0 ? std::min(v, std::max(hi - c2, 0.0)) : std::max(v, std::min(lo + c2, 0.0));
       m_new[i] = bounded == v ? m_new[i] : bounded * h_new[i];
       u[i] = m_new[i] / std::max(h_new[i], h_dry);
-      // SavageHutter::max_speed; the CFL bound needs no more than single precision (a vectorised
-      // float square root costs a quarter of a double one: 10 % of the step)
-      const double speed = std::abs(u[i]) + double(std::sqrt(float(beta_max * h_new[i])));
+      const double speed = sh.cfl_speed(h_new[i], u[i]);  // in single precision: all the CFL bound needs
       fastest = std::max(fastest, speed);
       total += speed;  // NaN and inf survive a sum but not a max: the fault check
     }
@@ -360,22 +335,22 @@ class CentralScheme {
   /// Returns the gate's momentum correction for the first cell (0 for the other ends).
   double impose_end(const State& w, const End& end, int k, double dt, double lambda) {
     switch (end.type) {
-      case End::Type::wall: phi_[k] = 0.0; return 0.0;
+      case End::Type::wall: interface_transfer_[k] = 0.0; return 0.0;
       case End::Type::outflow: return 0.0;
       case End::Type::gate_state: {
-        const double volume = phi_[k] * w.dx;  // m^2 per width, the scheme's own flux through the gate
-        if (volume < 0.0) phi_[k] = 0.0;  // the silo takes nothing back (its state still presses on the flow)
+        const double volume = interface_transfer_[k] * w.dx;  // m^2 per width, the scheme's own flux through the gate
+        if (volume < 0.0) interface_transfer_[k] = 0.0;  // the silo takes nothing back (its state still presses on the flow)
         if (!(volume > end.remaining)) return 0.0;
         const double share = end.remaining / volume;
-        phi_[k] *= share;
+        interface_transfer_[k] *= share;
         return (share - 1.0) * interface_momentum_flux(w, k, dt, lambda);
       }
       case End::Type::gate: {
-        const double beta = sh_.k(rise_[k] > 0.0) * sh_.g_normal;  // the predictor's rise across the gate
+        const bool extends = rise_[k] > 0.0;  // the predictor's rise across the gate
         const double q = end.depth * end.velocity;
         const double h_gate = std::max(end.depth, w.h[k + 1]);
-        const double gate_momentum = lambda * (end.share * q * end.velocity + 0.5 * beta * h_gate * h_gate);
-        phi_[k] = end.share * lambda * q;
+        const double gate_momentum = lambda * (end.share * q * end.velocity + sh_.pressure(extends, h_gate));
+        interface_transfer_[k] = end.share * lambda * q;
         return gate_momentum - interface_momentum_flux(w, k, dt, lambda);
       }
     }
@@ -384,30 +359,38 @@ class CentralScheme {
 
   /// The scheme's momentum flux through x_{k+1/2}, consistent with the projection: the right half of
   /// staggered cell k, less what was there, plus what left it through the centre x_{k+1} (advection
-  /// and pressure as seen from cell k), less half of its gravity and friction impulse.
+  /// and pressure as seen from cell k), less half of its gravity and friction impulse (its source).
   double interface_momentum_flux(const State& w, int k, double dt, double lambda) const {
-    const double trial = staggered(w, dt, lambda).trial_momentum(k);
-    const double beta = sh_.k(staggered(w, dt, lambda).extends(k)) * sh_.g_normal;
-    const double gravity_and_friction = (ms_[k] - trial) + dt * sh_.g_along * 0.5 * (hp_[k] + hp_[k + 1]);
-    return 0.5 * ms_[k] + 0.125 * dms_[k] - (0.5 * w.m[k + 1] - 0.125 * dm_[k + 1]) + flux_[k + 1] * up_[k + 1] +
-           lambda * 0.5 * beta * hp_[k + 1] * hp_[k + 1] - 0.5 * gravity_and_friction;
+    const Staggered cell = staggered(w, lambda);
+    const double gravity = sh_.gravity_impulse(dt, cell.mean_depth(k));
+    const double trial = cell.momentum_before_source(k) + gravity;
+    const double source = (ms_[k] - trial) + gravity;
+    return 0.5 * ms_[k] + 0.125 * dms_[k] - (0.5 * w.m[k + 1] - 0.125 * dm_[k + 1]) + centre_transfer_[k + 1] * up_[k + 1] +
+           lambda * 0.5 * sh_.beta(cell.extends(k)) * hp_[k + 1] * hp_[k + 1] - 0.5 * source;
   }
 
-  /// Rarely needed: scales the outgoing interface fluxes of a cell that would go negative (exactly
-  /// conservative; repeated until no cell is negative, since a scaled flux starves its receiver).
-  void keep_depth_positive(const State& w, int first, int end) {
+  /// The positivity repair of both the staggered cells and the cells (rarely needed): cell c in
+  /// [first, end) holds content(c) before the step and depth[c] = content(c) - (F_right - F_left)
+  /// after it, with its face transfers F_left = faces[c + shift], F_right = faces[c + shift + 1]
+  /// (depth per dx, positive towards increasing x). Where a depth would go negative, the cell's
+  /// outgoing transfers are scaled down to what it holds plus what enters it: exactly
+  /// conservative, and repeated until no cell is negative, since a scaled transfer starves its
+  /// receiver.
+  template <class Content>
+  static void keep_depth_positive(double* depth, double* faces, int shift, int first, int end, const Content& content) {
     for (int sweep = 0; sweep <= end - first; ++sweep) {
       bool changed = false;
-      for (int i = first; i < end; ++i) {
-        if (h_new_[i] >= 0.0) continue;
-        const double in = std::max(phi_[i - 1], 0.0) + std::max(-phi_[i], 0.0);
-        const double out = std::max(-phi_[i - 1], 0.0) + std::max(phi_[i], 0.0);
-        const double scale = out > 0.0 ? std::clamp((w.h[i] + in) / out, 0.0, 1.0) : 0.0;
-        if (phi_[i - 1] < 0.0) phi_[i - 1] *= scale;
-        if (phi_[i] > 0.0) phi_[i] *= scale;
-        for (int j = std::max(first, i - 1); j <= std::min(end - 1, i + 1); ++j)
-          h_new_[j] = w.h[j] - (phi_[j] - phi_[j - 1]);
-        h_new_[i] = std::max(h_new_[i], 0.0);  // what is left is round-off
+      for (int c = first; c < end; ++c) {
+        if (depth[c] >= 0.0) continue;
+        double &left = faces[c + shift], &right = faces[c + shift + 1];
+        const double in = std::max(left, 0.0) + std::max(-right, 0.0);
+        const double out = std::max(-left, 0.0) + std::max(right, 0.0);
+        const double scale = out > 0.0 ? std::clamp((std::max(content(c), 0.0) + in) / out, 0.0, 1.0) : 0.0;
+        if (left < 0.0) left *= scale;
+        if (right > 0.0) right *= scale;
+        for (int j = std::max(first, c - 1); j <= std::min(end - 1, c + 1); ++j)
+          depth[j] = content(j) - (faces[j + shift + 1] - faces[j + shift]);
+        depth[c] = std::max(depth[c], 0.0);  // what is left is round-off
         changed = true;
       }
       if (!changed) break;
@@ -416,14 +399,13 @@ class CentralScheme {
 
   SavageHutter sh_;
   int n_;
-  double beta_active_, beta_passive_;  // K g cos(zeta), m/s^2
   double max_speed_ = 0.0;
   Eigen::ArrayXd dh_, dm_;          // limited differences of the cell averages
   Eigen::ArrayXd hp_, up_;          // half-step depth and velocity at the centres
-  Eigen::ArrayXd flux_;             // lambda m^{n+1/2}: mass through each centre, per dx
+  Eigen::ArrayXd centre_transfer_;  // lambda m^{n+1/2}: depth moved through each centre x_i, per dx
   Eigen::ArrayXd hs_, ms_;          // staggered cell averages at t + dt
   Eigen::ArrayXd dhs_, dms_;        // their limited differences
-  Eigen::ArrayXd phi_;              // mass through the interfaces x_{k+1/2}, per dx
+  Eigen::ArrayXd interface_transfer_;  // depth moved through the interfaces x_{k+1/2}, per dx
   Eigen::ArrayXd h_new_, m_new_;
   Eigen::ArrayXd held_;             // 1 where interface x_{k+1/2} is held at rest by friction, else 0
   Eigen::ArrayXd rise_;             // velocity rise across x_{k+1/2} as the K rule judges it (SavageHutter::rise)

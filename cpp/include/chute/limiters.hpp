@@ -1,7 +1,9 @@
 /// TVD slope limiters for the piecewise-linear reconstruction of the NOC scheme (Nessyahu & Tadmor
 /// 1990; Tai et al. 2002, sec. 3). Each limiter maps the backward and forward differences (a, b) of a
-/// cell to its limited difference, i.e. slope times cell width; phi(r) = slope(1, r) lies in Sweby's
-/// TVD region 0 <= phi <= min(2r, 2). Branch-free so that the scheme's loops vectorise.
+/// cell to its limited difference, i.e. slope times cell width; the limiter function
+/// psi(r) = slope(1, r) lies in Sweby's (1984) TVD region 0 <= psi <= min(2r, 2) (psi, not the
+/// customary phi, which names the internal friction angle here). Branch-free so that the scheme's
+/// loops vectorise.
 #pragma once
 
 #include <algorithm>

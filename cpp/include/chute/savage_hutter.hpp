@@ -1,21 +1,26 @@
 /// The one-dimensional Savage-Hutter equations of Pudasaini & Kroener (2008), eq. (1):
-///   dh/dt + d(hu)/dx = 0,   d(hu)/dt + d(hu^2)/dx + K d(g cos(zeta) h^2 / 2)/dx = h (g sin(zeta) - friction),
-/// with the anisotropic earth pressure coefficient K (active/passive, Savage & Hutter 1989) and
-/// Coulomb bed friction g cos(zeta) tan(delta) acting against the motion. Point-wise physics only.
+///   dh/dt + d(hu)/dx = 0,   d(hu)/dt + d(hu^2 + beta h^2 / 2)/dx = s h,
+/// beta = K g cos(zeta) with the anisotropic earth pressure coefficient K (active/passive, Savage &
+/// Hutter 1989) and s h the net driving force: gravity along the slope less the bed friction, a
+/// policy type (CoulombFriction). Point-wise physics only, which the scheme calls in its loops.
 #pragma once
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-
-#include "chute/scenario.hpp"
+#include <string_view>
 
 namespace chute {
 
 inline constexpr double pi = 3.14159265358979323846;
 inline double radians(double degrees) { return degrees * pi / 180.0; }
 
-/// Active and passive earth pressure coefficients (paper, section II):
+/// How K is switched between active and passive (SavageHutter::extends).
+enum class KSwitch { monotone, sign };
+/// The bed friction law (with_friction_law); `none` is Coulomb friction with tan(delta) = 0.
+enum class Friction { coulomb, none };
+
+/// Active and passive earth pressure coefficients (paper, sec. II, below eq. (1)):
 ///   K_act/pass = 2 sec^2(phi) (1 -/+ sqrt(1 - cos^2(phi) sec^2(delta))) - 1,
 /// phi the internal and delta the bed friction angle (radians). Complex for delta > phi.
 struct EarthPressureCoefficients {
@@ -33,7 +38,9 @@ inline EarthPressureCoefficients savage_hutter_k(double phi, double delta) {
   return {2.0 * sec2 * (1.0 - root) - 1.0, 2.0 * sec2 * (1.0 + root) - 1.0};
 }
 
-/// The model's constants for one channel and material, everything the scheme needs per cell.
+/// The equation object: the model's constants for one channel and material (its own small parameter
+/// struct, built from a scenario by chute::physics_of) and the point-wise physics of eq. (1) that
+/// the scheme's vectorised loops call. What depends on the friction law takes it as a policy type.
 struct SavageHutter {
   double k_active = 1.0;    // earth pressure coefficient where the flow extends (du/dx > 0)
   double k_passive = 1.0;   // where it compresses or is at rest (du/dx <= 0)
@@ -42,33 +49,6 @@ struct SavageHutter {
   double friction = 0.0;    // m/s^2, g cos(zeta) tan(delta): bound of the Coulomb bed friction
   double h_dry = 1e-6;      // m, below this depth a cell is dry and u := 0 (numerics.dry_ratio x H)
   KSwitch k_switch = KSwitch::monotone;  // how a control volume is judged to extend (K active)
-
-  /// The constants of scenario s; `scale` is its depth scale H (m, chute::depth_scale), of which the
-  /// dry depth is the fraction numerics.dry_ratio.
-  static SavageHutter from(const Scenario& s) { return from(s, depth_scale(s)); }
-  static SavageHutter from(const Scenario& s, double scale) {
-    SavageHutter p;
-    const double zeta = radians(s.channel.slope);
-    const double g = s.physics.gravity;
-    switch (s.physics.earth_pressure) {
-      case EarthPressure::savage_hutter: {
-        const auto k = savage_hutter_k(radians(s.material.internal_friction), radians(s.material.bed_friction));
-        p.k_active = k.active;
-        p.k_passive = k.passive;
-        break;
-      }
-      case EarthPressure::hydrostatic: p.k_active = p.k_passive = 1.0; break;
-      case EarthPressure::fixed: p.k_active = p.k_passive = s.physics.fixed_k; break;
-    }
-    p.g_normal = g * std::cos(zeta);
-    if (s.physics.net_driving) {
-      p.g_along = g * std::sin(zeta);
-      if (s.physics.friction == Friction::coulomb) p.friction = g * std::cos(zeta) * std::tan(radians(s.material.bed_friction));
-    }
-    p.h_dry = s.numerics.dry_ratio * scale;
-    p.k_switch = s.physics.k_switch;
-    return p;
-  }
 
   /// The velocity rise across [x_j, x_j+1] that the K rule judges: u_j+1 - u_j between wet cells;
   /// across a dry front +1 where the wet cell moves into the dry one (the material spreads onto the
@@ -102,38 +82,145 @@ struct SavageHutter {
   /// K of a control volume: active where it extends, else passive.
   double k(bool extending) const { return extending ? k_active : k_passive; }
 
+  /// beta = K g cos(zeta) of eq. (1), m/s^2: active where the flow extends, else passive. The one
+  /// place where K is switched; the scheme decides `extending` with `extends` or `extends_at_centre`.
+  double beta(bool extending) const { return k(extending) * g_normal; }
+
+  /// The larger beta, which bounds the wave speeds whatever the switch (m/s^2).
+  double beta_max() const { return std::max(k_active, k_passive) * g_normal; }
+
   /// Desingularised velocity: m/h on wet cells, 0 on dry ones.
   double velocity(double h, double m) const { return h > h_dry ? m / h : 0.0; }
 
+  /// Gravity wave speed sqrt(beta h) with the larger beta, m/s (the square root of eq. (1)'s
+  /// Jacobian's eigenvalue spread, see `eigenvalues`).
+  double celerity(double h) const { return std::sqrt(beta_max() * std::max(h, 0.0)); }
+
   /// Largest characteristic speed |u| + sqrt(beta h) with the larger (passive) beta, for the CFL bound.
-  double max_speed(double h, double u) const {
-    return std::abs(u) + std::sqrt(std::max(k_active, k_passive) * g_normal * std::max(h, 0.0));
+  double max_speed(double h, double u) const { return std::abs(u) + celerity(h); }
+
+  /// The same as the scheme records it for the CFL bound (h >= 0): the square root in single
+  /// precision, which is all a time step needs (a vectorised float square root costs a quarter of a
+  /// double one: 10 % of the step); within 1e-7 of max_speed.
+  double cfl_speed(double h, double u) const { return std::abs(u) + double(std::sqrt(float(beta_max() * h))); }
+
+  /// Riemann invariants u -/+ 2 sqrt(beta h) with the larger beta (h >= 0): the bounds of the
+  /// invariant domain that the scheme keeps a new state inside (docs/physics.md, "Fronts").
+  struct Invariants {
+    double lower, upper;
+  };
+  Invariants riemann_invariants(double h, double u) const {
+    const double c2 = 2.0 * std::sqrt(beta_max() * h);
+    return {u - c2, u + c2};
   }
 
-  /// Flux f(w) = (m, m^2/h + beta h^2 / 2) of eq. (1) for a given K (used where K is uniform).
+  /// The pressure term beta h^2 / 2 of the momentum flux in eq. (1), m^3/s^2.
+  double pressure(bool extending, double h) const { return 0.5 * beta(extending) * h * h; }
+
+  /// Flux f(w) = (m, m^2/h + beta h^2 / 2) of eq. (1) with one K (paper, sec. II).
   struct Flux {
     double mass, momentum;
   };
-  Flux flux(double h, double m, double k_coefficient) const {
-    const double u = velocity(h, m);
-    return {m, m * u + 0.5 * k_coefficient * g_normal * h * h};
+  Flux flux(double h, double m, bool extending) const {
+    return {m, m * velocity(h, m) + pressure(extending, h)};
+  }
+
+  /// The Jacobian df/dw = [[0, 1], [beta h - u^2, 2u]] of eq. (1)'s flux times a difference
+  /// (dh, dm): the predictor's half step w - (lambda/2) A(w) dw (Nessyahu & Tadmor 1990).
+  Flux jacobian_times(double h, double u, bool extending, double dh, double dm) const {
+    return {dm, (beta(extending) * h - u * u) * dh + 2.0 * u * dm};
   }
 
   /// Eigenvalues u -/+ sqrt(beta h) of the Jacobian df/dw.
   struct Speeds {
     double slow, fast;
   };
-  Speeds eigenvalues(double h, double m, double k_coefficient) const {
-    const double u = velocity(h, m), c = std::sqrt(k_coefficient * g_normal * std::max(h, 0.0));
+  Speeds eigenvalues(double h, double m, bool extending) const {
+    const double u = velocity(h, m), c = std::sqrt(beta(extending) * std::max(h, 0.0));
     return {u - c, u + c};
   }
 
-  /// Coulomb friction as a projection (implicit in time, so it can never reverse the motion):
-  /// the trial momentum m_trial is reduced by the impulse bound `impulse` = dt h g cos(zeta) tan(delta)
+  /// Momentum gravity adds over dt to a layer of depth h: dt g sin(zeta) h, the driving part of
+  /// eq. (1)'s source s h.
+  double gravity_impulse(double dt, double h) const { return dt * g_along * h; }
+
+  /// Bed friction as a projection (implicit in time, so it can never reverse the motion): the
+  /// trial momentum m_trial is reduced by the impulse bound `impulse` (m^2/s, the friction law's)
   /// towards zero and set exactly to zero when |m_trial| <= impulse (the material stops and stays).
-  static double apply_friction(double m_trial, double impulse) {
+  static double project_friction(double m_trial, double impulse) {
     return std::copysign(std::max(std::abs(m_trial) - impulse, 0.0), m_trial);
   }
+
+  /// Static friction (at rest the earth pressure coefficient may take any value between K_act and
+  /// K_pass, as the friction force any value within its bound `yield`, m/s^2): whether the control
+  /// volume [x_j, x_j+1] is held at rest over dt. The driving force per unit mass
+  /// g sin(zeta) - K g cos(zeta) (h_j+1 - h_j)/dx spans [lo, hi] over K in [K_act, K_pass]; held
+  /// if friction, against the least driving force of that range, brings both cells to rest within
+  /// the step (for cells at rest: if the range meets the friction bound), or if both cells are dry
+  /// and at rest. Bitwise & and | keep the scheme's loop branch-free.
+  bool holds(double h_j, double m_j, double h_next, double m_next, double dt, double dx, double yield) const {
+    const double act = beta(true) / dx, pass = beta(false) / dx;
+    const double rise = h_next - h_j;
+    const double lo = g_along - std::max(act * rise, pass * rise), hi = g_along - std::min(act * rise, pass * rise);
+    const double least = lo > 0.0 ? lo : hi < 0.0 ? -hi : 0.0;  // smallest |driving force| over the range
+    const double stoppable = (yield - least) * dt;                // m/s friction can take beyond it
+    const bool stops_here = std::abs(m_j) <= stoppable * h_j, stops_next = std::abs(m_next) <= stoppable * h_next;
+    const bool stops = stops_here & stops_next;
+    const bool rest = (m_j == 0.0) & (m_next == 0.0), dry = (h_j <= h_dry) & (h_next <= h_dry);
+    return (rest & dry) | (stops & (stoppable >= 0.0));
+  }
+
+  /// Whether a wall holds the two cells at rest beside it (m_j = m_next = 0): when gravity pushes
+  /// them into it (into = +1 for a downstream, -1 for an upstream wall), or friction (`yield`,
+  /// m/s^2) holds them against the pull away from it.
+  bool wall_holds(double m_j, double m_next, double into, double yield) const {
+    return m_j == 0.0 && m_next == 0.0 && into * g_along >= -yield;
+  }
+
+  /// The depth gradients dh/dx that a layer at rest keeps under the static friction `yield`
+  /// (m/s^2): |g sin(zeta) - K g cos(zeta) dh/dx| <= yield for some K in [K_act, K_pass]. Without
+  /// friction and with one K, the lake at rest dh/dx = tan(zeta)/K. The range is [lower, upper].
+  struct Gradients {
+    double lower, upper;
+  };
+  Gradients balanced_gradients(double yield) const {
+    const double pushed = g_along - yield, held = g_along + yield;  // per unit mass
+    const double lo = pushed / beta(pushed < 0.0), hi = held / beta(held >= 0.0);
+    return {std::min(lo, hi), std::max(lo, hi)};
+  }
 };
+
+/// Coulomb bed friction (Savage & Hutter 1989; paper eq. (1), s = g cos(zeta) (tan(zeta) -
+/// tan(delta))): a deceleration of magnitude g cos(zeta) tan(delta) against the motion, whatever
+/// the depth and speed, and any value up to it at rest. A friction law is a stateless policy type
+/// with these functions of the parameters (docs/architecture.md, "Adding a friction law").
+struct CoulombFriction {
+  static constexpr std::string_view name = "coulomb";
+  /// m^2/s: the most momentum friction removes over dt from a layer of depth h whose momentum
+  /// before friction is m_trial: dt g cos(zeta) tan(delta) h.
+  static double impulse(const SavageHutter& p, double dt, double h, double /*m_trial*/) { return dt * p.friction * h; }
+  /// m/s^2: the bound of the friction force per unit mass at rest (the static hold, a wall's
+  /// balanced state, the speed a step's friction takes from a resting cell).
+  static double yield(const SavageHutter& p) { return p.friction; }
+};
+
+/// Momentum after the source s h of eq. (1) over dt on a layer of depth h: gravity, then friction as
+/// a projection of the friction law `Law` (it may stop the layer, never reverse it).
+template <class Law>
+double source_step(const SavageHutter& p, double m_trial, double dt, double h) {
+  const double driven = m_trial + p.gravity_impulse(dt, h);
+  return SavageHutter::project_friction(driven, Law::impulse(p, dt, h, driven));
+}
+
+/// Calls f(Law{}) with the friction law that physics.friction chose (as with_limiter does for the
+/// limiter); `none` runs Coulomb with tan(delta) = 0 (chute::physics_of sets SavageHutter::friction).
+template <class F>
+decltype(auto) with_friction_law(Friction law, F&& f) {
+  switch (law) {
+    case Friction::coulomb:
+    case Friction::none: return f(CoulombFriction{});
+  }
+  throw std::invalid_argument("unknown friction law");
+}
 
 }  // namespace chute

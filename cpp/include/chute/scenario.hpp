@@ -2,16 +2,20 @@
 /// release volumes in litres).
 /// Defaults are the benchmark of Pudasaini & Kroener (2008), section III: a 2 m chute at 50 deg,
 /// silo inflow h_s = 6 cm, u_s = 0.37 m/s, 15 l through a 10 cm wide channel, phi = 33, delta = 22.
-/// Reading and writing TOML lives in io/scenario_toml.hpp; this header has no dependencies.
+/// Reading and writing TOML lives in io/scenario_toml.hpp; this header depends only on the physics'
+/// vocabulary (savage_hutter.hpp: KSwitch, Friction), and physics_of maps a scenario onto it.
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <iterator>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "chute/savage_hutter.hpp"
 
 namespace chute {
 
@@ -34,9 +38,6 @@ struct Material {
 };
 
 enum class EarthPressure { savage_hutter, hydrostatic, fixed };
-enum class Friction { coulomb, none };
-/// How K is switched between active and passive (savage_hutter.hpp, SavageHutter::extends).
-enum class KSwitch { monotone, sign };
 
 struct PhysicsOptions {
   EarthPressure earth_pressure = EarthPressure::savage_hutter;
@@ -164,6 +165,36 @@ inline double depth_scale(const Scenario& s, double initial_max = 0.0) {
   if (s.initial.kind == InitialKind::block) h = std::max(h, s.initial.depth);
   return h > 0.0 ? h : s.channel.length;
 }
+
+/// The physics' parameters of scenario s: K from the friction angles (or hydrostatic, or fixed),
+/// gravity split along and normal to the bed, the Coulomb bound g cos(zeta) tan(delta) (0 for
+/// physics.friction = "none" and, with gravity along the slope, for net_driving = false: the
+/// paper's s = 0), and the dry depth, the fraction numerics.dry_ratio of the depth scale `scale`
+/// (m, chute::depth_scale).
+inline SavageHutter physics_of(const Scenario& s, double scale) {
+  SavageHutter p;
+  const double zeta = radians(s.channel.slope);
+  const double g = s.physics.gravity;
+  switch (s.physics.earth_pressure) {
+    case EarthPressure::savage_hutter: {
+      const auto k = savage_hutter_k(radians(s.material.internal_friction), radians(s.material.bed_friction));
+      p.k_active = k.active;
+      p.k_passive = k.passive;
+      break;
+    }
+    case EarthPressure::hydrostatic: p.k_active = p.k_passive = 1.0; break;
+    case EarthPressure::fixed: p.k_active = p.k_passive = s.physics.fixed_k; break;
+  }
+  p.g_normal = g * std::cos(zeta);
+  if (s.physics.net_driving) {
+    p.g_along = g * std::sin(zeta);
+    if (s.physics.friction == Friction::coulomb) p.friction = g * std::cos(zeta) * std::tan(radians(s.material.bed_friction));
+  }
+  p.h_dry = s.numerics.dry_ratio * scale;
+  p.k_switch = s.physics.k_switch;
+  return p;
+}
+inline SavageHutter physics_of(const Scenario& s) { return physics_of(s, depth_scale(s)); }
 
 /// The paper's panel times up to t_end: panel 2 at 1.00 s, one panel every 0.2655 s (Figs. 3, 9);
 /// at most `max_count` of them (so t_end = inf or 1e12 cannot exhaust the memory).

@@ -128,8 +128,10 @@ class Simulation {
   bool run(Observer& observer) {
     bool finished = false;
     with_limiter(scenario_.numerics.limiter, [&](auto limiter) {
-      CentralScheme<decltype(limiter)> scheme(physics_, state_.cells);
-      finished = integrate(scheme, observer);
+      with_friction_law(scenario_.physics.friction, [&](auto law) {
+        CentralScheme<decltype(limiter), decltype(law)> scheme(physics_, state_.cells);
+        finished = integrate(scheme, observer);
+      });
     });
     return finished;
   }
@@ -146,7 +148,7 @@ class Simulation {
 
  private:
   Simulation(const Scenario& s, State&& initial, double scale)
-      : scenario_(s), scale_(scale), physics_(SavageHutter::from(s, scale)), state_(std::move(initial)),
+      : scenario_(s), scale_(scale), physics_(physics_of(s, scale)), state_(std::move(initial)),
         gate_(s.inflow, s.channel.width, physics_.g_normal),
         gauge_{s.channel.width, s.output.front_ratio * scale, s.material.density, physics_.k_passive * physics_.g_normal,
                s.boundary.downstream == BoundaryKind::wall},

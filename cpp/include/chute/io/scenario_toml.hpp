@@ -789,7 +789,7 @@ inline void check_finite(const Scenario& s, const Origin& at) {
     const std::string key = f.key.substr(0, f.key.find_first_of("[ "));  // a hydrograph row: inflow.hydrograph
     fail(at(key), f.key + " = " + number(f.value) + " makes " + what + " overflow: allowed values for which it is finite");
   };
-  const SavageHutter p = SavageHutter::from(s);
+  const SavageHutter p = physics_of(s);
   const double beta = std::max(p.k_active, p.k_passive) * p.g_normal, g = s.physics.gravity;
   const Factor gravity{"physics.gravity", g, g};
   const Factor k = s.physics.earth_pressure == EarthPressure::fixed
