@@ -84,7 +84,8 @@ struct SavageHutter {
 
   /// beta = K g cos(zeta) of eq. (1), m/s^2: active where the flow extends, else passive. The one
   /// place where K is switched; the scheme decides `extending` with `extends` or `extends_at_centre`.
-  double beta(bool extending) const { return k(extending) * g_normal; }
+  /// (Both products are loop invariants the compiler hoists; the loops then only select.)
+  double beta(bool extending) const { return extending ? k_active * g_normal : k_passive * g_normal; }
 
   /// The larger beta, which bounds the wave speeds whatever the switch (m/s^2).
   double beta_max() const { return std::max(k_active, k_passive) * g_normal; }
@@ -92,12 +93,12 @@ struct SavageHutter {
   /// Desingularised velocity: m/h on wet cells, 0 on dry ones.
   double velocity(double h, double m) const { return h > h_dry ? m / h : 0.0; }
 
-  /// Gravity wave speed sqrt(beta h) with the larger beta, m/s (the square root of eq. (1)'s
-  /// Jacobian's eigenvalue spread, see `eigenvalues`).
-  double celerity(double h) const { return std::sqrt(beta_max() * std::max(h, 0.0)); }
+  /// Gravity wave speed sqrt(beta h) with the larger beta (h >= 0), m/s: half the spread of the
+  /// Jacobian's eigenvalues (`eigenvalues`).
+  double celerity(double h) const { return std::sqrt(beta_max() * h); }
 
   /// Largest characteristic speed |u| + sqrt(beta h) with the larger (passive) beta, for the CFL bound.
-  double max_speed(double h, double u) const { return std::abs(u) + celerity(h); }
+  double max_speed(double h, double u) const { return std::abs(u) + celerity(std::max(h, 0.0)); }
 
   /// The same as the scheme records it for the CFL bound (h >= 0): the square root in single
   /// precision, which is all a time step needs (a vectorised float square root costs a quarter of a
