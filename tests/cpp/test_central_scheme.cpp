@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "chute/driver.hpp"
 #include "chute/exact.hpp"
-#include "chute/simulation.hpp"
 #include "support.hpp"
 
 using namespace chute;

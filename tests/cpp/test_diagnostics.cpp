@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <vector>
 
+#include "chute/driver.hpp"
 #include "chute/exact.hpp"
-#include "chute/simulation.hpp"
 
 using namespace chute;
 

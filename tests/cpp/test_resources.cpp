@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "chute/driver.hpp"
 #include "chute/io/scenario_toml.hpp"
-#include "chute/simulation.hpp"
 
 using namespace chute;
 

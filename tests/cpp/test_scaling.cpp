@@ -11,7 +11,7 @@
 #include <string>
 
 #include "chute/exact.hpp"
-#include "chute/simulation.hpp"
+#include "chute/driver.hpp"
 
 using namespace chute;
 

@@ -1,7 +1,7 @@
 // The time loop on the paper's benchmark (Pudasaini & Kroener 2008, sec. III): exact mass balance,
 // the silo gate closing at the released volume, snapshot times, the front's arrival at the wall,
 // a hydrograph's delivered volume, and an open downstream end.
-#include "chute/simulation.hpp"
+#include "chute/driver.hpp"
 
 #include <gtest/gtest.h>
 

@@ -5,17 +5,15 @@
 
 #include <cmath>
 #include <cstdio>
-#include <functional>
-#include <chrono>
 #include <limits>
 #include <stdexcept>
 #include <string>
-#include <type_traits>
 #include <vector>
 
 #include "chute/boundary.hpp"
 #include "chute/central_scheme.hpp"
 #include "chute/diagnostics.hpp"
+#include "chute/initial_state.hpp"
 #include "chute/limiters.hpp"
 #include "chute/materials.hpp"
 #include "chute/result.hpp"
@@ -44,39 +42,6 @@ struct Sample {
   double outflow = 0.0;   // m^3 through outflow ends
   Diagnostics diagnostics;
 };
-
-/// Initial depth and velocity on the cells, from the scenario's `initial` table.
-inline State initial_state(const Scenario& s) {
-  const int n = s.numerics.cells;
-  State w(n, s.channel.length / n);
-  const InitialState& ini = s.initial;
-  for (int j = 0; j < n; ++j) {
-    const double x = w.centre(j);
-    double h = 0.0, u = 0.0;
-    if (ini.kind == InitialKind::dam_break) h = x < ini.position ? ini.depth_left : ini.depth_right, u = ini.velocity;
-    if (ini.kind == InitialKind::block && x >= ini.from && x < ini.to) h = ini.depth, u = ini.velocity;
-    const int i = w.first() + j;
-    w.h[i] = h;
-    w.u[i] = h > s.numerics.dry_ratio * depth_scale(s) ? u : 0.0;
-    w.m[i] = h * w.u[i];
-  }
-  return w;
-}
-
-/// Initial state from arrays of cell values (h in m, u in m/s), e.g. from Python.
-inline State initial_state(const Scenario& s, const Eigen::ArrayXd& h, const Eigen::ArrayXd& u) {
-  const int n = s.numerics.cells;
-  if (h.size() != n || u.size() != n)
-    throw std::invalid_argument("initial h and u must have numerics.cells = " + std::to_string(n) + " values, got " +
-                                std::to_string(h.size()) + " and " + std::to_string(u.size()));
-  if (!h.allFinite() || !u.allFinite() || (h < 0.0).any())
-    throw std::invalid_argument("initial h must be finite and >= 0, u finite");
-  State w(n, s.channel.length / n);
-  w.depth() = h;
-  w.u.segment(State::ghosts, n) = (h > s.numerics.dry_ratio * depth_scale(s, h.maxCoeff())).select(u, 0.0);
-  w.momentum() = w.depth() * w.u.segment(State::ghosts, n);
-  return w;
-}
 
 class Simulation {
  public:
@@ -328,146 +293,5 @@ class Simulation {
   bool started_ = false;         // the t = 0 outputs are done
   double outflow_ = 0.0;  // m^2 (per unit width) that left through outflow ends
 };
-
-/// Refuses a checkpoint whose recorded result does not fit scenario s (a damaged or foreign file):
-/// std::invalid_argument saying what is wrong. Simulation(s, c.resume) checks the state itself.
-inline void check_checkpoint(const Scenario& s, const Checkpoint& c) {
-  const Result& r = c.result;
-  const auto snapshots = Eigen::Index(r.time.size()), layers = Eigen::Index(s.inflow.materials.size());
-  const std::size_t times = snapshot_times(s.output).size();
-  const char* why = r.x.size() != s.numerics.cells                                    ? "its x has the wrong number of cells"
-                    : r.h.rows() != snapshots || r.u.rows() != snapshots              ? "its h and u do not match its times"
-                    : r.h.cols() != s.numerics.cells || r.u.cols() != s.numerics.cells ? "its h and u have the wrong width"
-                    : layers > 0 && r.strata.rows() != snapshots * layers             ? "its strata do not match its times"
-                    : c.resume.next_output != snapshots                               ? "its snapshots and its state disagree"
-                    : std::size_t(c.resume.next_output) > times                       ? "it has more snapshots than the scenario"
-                    : r.series.size() == 0                                            ? "it has no series rows"
-                                                                                      : nullptr;
-  if (why) throw std::invalid_argument(std::string("the checkpoint does not fit its scenario: ") + why);
-}
-
-/// Collects snapshots and series into a Result (the observer used by the CLI and the bindings).
-struct Recorder {
-  Result result;
-  std::vector<Eigen::ArrayXd> h, u;
-  std::vector<Eigen::ArrayXXd> strata;
-
-  Recorder() = default;
-  /// Continues recording after `so_far`, the result of a run stopped at a checkpoint.
-  explicit Recorder(Result so_far) : result(std::move(so_far)) {
-    const Eigen::Index layers = static_cast<Eigen::Index>(result.materials.size());
-    for (Eigen::Index k = 0; k < result.h.rows(); ++k) {
-      h.emplace_back(result.h.row(k).transpose());
-      u.emplace_back(result.u.row(k).transpose());
-      if (layers > 0) strata.emplace_back(result.strata.middleRows(k * layers, layers));
-    }
-    result.materials.clear();  // so_far() takes the arrays from h, u, strata and the names from sim
-    result.h.resize(0, 0), result.u.resize(0, 0), result.strata.resize(0, 0);
-  }
-
-  void snapshot(double t, const State& w, const MaterialTracers& tracers) {
-    result.time.push_back(t);
-    h.emplace_back(w.depth());
-    u.emplace_back(w.velocity());
-    if (tracers.active()) strata.push_back(tracers.strata());
-  }
-  void sample(const Sample& s) {
-    Series& r = result.series;
-    const Diagnostics& d = s.diagnostics;
-    r.time.push_back(s.time), r.released.push_back(s.released), r.outflow.push_back(s.outflow);
-    r.volume.push_back(d.volume), r.u_max.push_back(d.u_max), r.x_u_max.push_back(d.x_u_max);
-    r.u_mean.push_back(d.u_mean), r.h_wall.push_back(d.h_wall), r.front.push_back(d.front);
-    r.shock.push_back(d.shock), r.x_steepest_rise.push_back(d.x_steepest_rise);
-    r.support.push_back(d.support), r.deposited.push_back(d.deposited), r.deposit_length.push_back(d.deposit_length);
-    r.wall_force.push_back(d.wall_force), r.wall_pressure.push_back(d.wall_pressure);
-  }
-  bool proceed(double, long long) { return true; }
-
-  /// The result recorded so far (the recorder can go on).
-  Result so_far(const Simulation& sim) const {
-    Result out = result;
-    const int n = sim.state().cells;
-    out.x.resize(n);
-    for (int j = 0; j < n; ++j) out.x[j] = sim.state().centre(j);
-    out.h.resize(static_cast<Eigen::Index>(h.size()), n);
-    out.u.resize(static_cast<Eigen::Index>(u.size()), n);
-    for (std::size_t k = 0; k < h.size(); ++k) out.h.row(k) = h[k].transpose(), out.u.row(k) = u[k].transpose();
-    for (const auto& m : sim.materials()) out.materials.push_back(m.name);
-    const auto layers = static_cast<Eigen::Index>(out.materials.size());
-    out.strata.resize(static_cast<Eigen::Index>(strata.size()) * layers, n);
-    for (std::size_t k = 0; k < strata.size(); ++k) out.strata.middleRows(Eigen::Index(k) * layers, layers) = strata[k];
-    if (sim.isochrons().active()) {
-      const State& w = sim.state();
-      out.isochrons = sim.isochrons().tops(w.depth(), w.velocity());
-      out.isochron_time = sim.isochrons().times(sim.time());
-    }
-    out.series.shock_speed = rate(out.series.time, out.series.shock);
-    out.events = sim.events();
-    out.steps = sim.steps();
-    return out;
-  }
-};
-
-/// Periodic checkpoints (output.checkpoint_interval, output.checkpoint_steps): `write` receives the
-/// result so far (message "checkpoint at t = ...") and the state to continue from. No `write`: none.
-struct Checkpoints {
-  std::function<void(Result, const ResumeState&)> write;
-  double interval = 0.0;   // s of wall-clock time; 0 = never
-  long long steps = 0;     // time steps; 0 = never
-
-  static Checkpoints from(const Output& out, std::function<void(Result, const ResumeState&)> write) {
-    return {std::move(write), out.checkpoint_interval, out.checkpoint_steps};
-  }
-};
-
-/// Runs a scenario to t_end (or on from a checkpoint, with `so_far` its result) and returns everything
-/// recorded (`so_far.scenario_toml` is carried into checkpoints and the result); a numerical fault gives an incomplete result carrying the message. `progress` is called
-/// after every step; returning false stops the run (the result says "interrupted").
-template <class Progress>
-Result simulate(Simulation& sim, Progress&& progress, const Checkpoints& checkpoints = {}, Result so_far = {}) {
-  using Clock = std::chrono::steady_clock;
-  struct Observer : Recorder {
-    using Recorder::Recorder;
-    std::remove_reference_t<Progress>* progress;
-    const Checkpoints* checkpoints;
-    const Simulation* sim;
-    Clock::time_point last = Clock::now();
-    long long last_steps = 0;
-    bool proceed(double t, long long steps) {
-      const Checkpoints& c = *checkpoints;
-      if (c.write && ((c.steps > 0 && steps - last_steps >= c.steps) ||
-                      (c.interval > 0.0 && Clock::now() - last >= std::chrono::duration<double>(c.interval)))) {
-        Result r = so_far(*sim);
-        r.message = "checkpoint at t = " + time_text(t) + " s";
-        c.write(std::move(r), sim->resume_state());
-        last = Clock::now(), last_steps = steps;
-      }
-      return (*progress)(t, steps);
-    }
-  } recorder(std::move(so_far));
-  recorder.progress = &progress, recorder.checkpoints = &checkpoints, recorder.sim = &sim;
-  recorder.last_steps = sim.steps();
-  Provenance& provenance = recorder.result.provenance;
-  const bool resumed = !recorder.result.series.time.empty();
-  const std::string started = resumed ? provenance.started : utc_now();
-  const long long restarts = resumed ? provenance.restarts + 1 : 0;
-  provenance = this_build();
-  provenance.started = started, provenance.restarts = restarts;
-  recorder.result.message.clear();  // of the checkpoint
-  try {
-    recorder.result.complete = sim.run(recorder);
-    if (!recorder.result.complete) recorder.result.message = "interrupted at t = " + time_text(sim.time()) + " s";
-  } catch (const NumericalError& e) {
-    recorder.result.complete = false;
-    recorder.result.message = e.what();
-  }
-  recorder.result.provenance.finished = utc_now();
-  return recorder.so_far(sim);
-}
-
-inline Result simulate(const Scenario& s) {
-  Simulation sim(s);
-  return simulate(sim, [](double, long long) { return true; });
-}
 
 }  // namespace chute

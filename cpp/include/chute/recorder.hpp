@@ -1,0 +1,75 @@
+/// The recorder: the observer of the time loop that collects its snapshots and series rows into a Result.
+#pragma once
+
+#include <Eigen/Core>
+#include <utility>
+#include <vector>
+
+#include "chute/result.hpp"
+#include "chute/simulation.hpp"
+
+namespace chute {
+
+/// Collects snapshots and series into a Result (the observer used by the CLI and the bindings).
+struct Recorder {
+  Result result;
+  std::vector<Eigen::ArrayXd> h, u;
+  std::vector<Eigen::ArrayXXd> strata;
+
+  Recorder() = default;
+  /// Continues recording after `so_far`, the result of a run stopped at a checkpoint.
+  explicit Recorder(Result so_far) : result(std::move(so_far)) {
+    const Eigen::Index layers = static_cast<Eigen::Index>(result.materials.size());
+    for (Eigen::Index k = 0; k < result.h.rows(); ++k) {
+      h.emplace_back(result.h.row(k).transpose());
+      u.emplace_back(result.u.row(k).transpose());
+      if (layers > 0) strata.emplace_back(result.strata.middleRows(k * layers, layers));
+    }
+    result.materials.clear();  // so_far() takes the arrays from h, u, strata and the names from sim
+    result.h.resize(0, 0), result.u.resize(0, 0), result.strata.resize(0, 0);
+  }
+
+  void snapshot(double t, const State& w, const MaterialTracers& tracers) {
+    result.time.push_back(t);
+    h.emplace_back(w.depth());
+    u.emplace_back(w.velocity());
+    if (tracers.active()) strata.push_back(tracers.strata());
+  }
+  void sample(const Sample& s) {
+    Series& r = result.series;
+    const Diagnostics& d = s.diagnostics;
+    r.time.push_back(s.time), r.released.push_back(s.released), r.outflow.push_back(s.outflow);
+    r.volume.push_back(d.volume), r.u_max.push_back(d.u_max), r.x_u_max.push_back(d.x_u_max);
+    r.u_mean.push_back(d.u_mean), r.h_wall.push_back(d.h_wall), r.front.push_back(d.front);
+    r.shock.push_back(d.shock), r.x_steepest_rise.push_back(d.x_steepest_rise);
+    r.support.push_back(d.support), r.deposited.push_back(d.deposited), r.deposit_length.push_back(d.deposit_length);
+    r.wall_force.push_back(d.wall_force), r.wall_pressure.push_back(d.wall_pressure);
+  }
+  bool proceed(double, long long) { return true; }
+
+  /// The result recorded so far (the recorder can go on).
+  Result so_far(const Simulation& sim) const {
+    Result out = result;
+    const int n = sim.state().cells;
+    out.x.resize(n);
+    for (int j = 0; j < n; ++j) out.x[j] = sim.state().centre(j);
+    out.h.resize(static_cast<Eigen::Index>(h.size()), n);
+    out.u.resize(static_cast<Eigen::Index>(u.size()), n);
+    for (std::size_t k = 0; k < h.size(); ++k) out.h.row(k) = h[k].transpose(), out.u.row(k) = u[k].transpose();
+    for (const auto& m : sim.materials()) out.materials.push_back(m.name);
+    const auto layers = static_cast<Eigen::Index>(out.materials.size());
+    out.strata.resize(static_cast<Eigen::Index>(strata.size()) * layers, n);
+    for (std::size_t k = 0; k < strata.size(); ++k) out.strata.middleRows(Eigen::Index(k) * layers, layers) = strata[k];
+    if (sim.isochrons().active()) {
+      const State& w = sim.state();
+      out.isochrons = sim.isochrons().tops(w.depth(), w.velocity());
+      out.isochron_time = sim.isochrons().times(sim.time());
+    }
+    out.series.shock_speed = rate(out.series.time, out.series.shock);
+    out.events = sim.events();
+    out.steps = sim.steps();
+    return out;
+  }
+};
+
+}  // namespace chute
