@@ -7,25 +7,19 @@
 // Exit status: 0 success, 1 the run or the output failed, 2 the command line or the scenario is wrong;
 // on SIGINT, SIGTERM or SIGHUP the output so far is written (complete = 0, restartable) and the process
 // then ends by the same signal, as the shell expects.
-#include <signal.h>
-#include <unistd.h>
-
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <ctime>
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "chute/chute.hpp"
-#include "chute/io/hdf5.hpp"
+#include "chute/io/run_command.hpp"
 #include "chute/io/scenario_toml.hpp"
-#include "chute/progress.hpp"
 
 namespace {
 
@@ -33,156 +27,6 @@ using Clock = std::chrono::steady_clock;
 
 chute::Scenario read_scenario(const std::string& path, const std::vector<std::string>& overrides) {
   return path.empty() ? chute::parse_scenario("", "<defaults>", overrides) : chute::load_scenario(path, overrides);
-}
-
-/// The signals that stop a run as Ctrl-C does: the terminal's, a batch system's time limit, a closed session.
-constexpr int stop_signals[] = {SIGINT, SIGTERM, SIGHUP};
-
-const char* signal_name(int sig) { return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "SIGHUP"; }
-
-/// The signal that asked the run to stop, or 0. The first one stops the run after the current step;
-/// the handler then resets, so that a second one ends the process at once.
-volatile std::sig_atomic_t stop_signal = 0;
-
-extern "C" void request_stop(int sig) { stop_signal = sig; }
-
-void catch_stop_signals() {
-  struct sigaction action {};
-  action.sa_handler = request_stop;
-  action.sa_flags = SA_RESETHAND;
-  sigemptyset(&action.sa_mask);
-  for (int sig : stop_signals) sigaction(sig, &action, nullptr);
-}
-
-/// Holds the stop signals while a file is written, so that no signal can leave it half done.
-class BlockStopSignals {
- public:
-  BlockStopSignals() {
-    sigemptyset(&set_);
-    for (int sig : stop_signals) sigaddset(&set_, sig);
-    sigprocmask(SIG_BLOCK, &set_, &old_);
-  }
-  ~BlockStopSignals() { sigprocmask(SIG_SETMASK, &old_, nullptr); }
-  BlockStopSignals(const BlockStopSignals&) = delete;
-  BlockStopSignals& operator=(const BlockStopSignals&) = delete;
-
- private:
-  sigset_t set_, old_;
-};
-
-/// A one-line progress report on stderr (progress.hpp), redrawn at most five times a second; stops the
-/// run when a stop signal has arrived.
-struct Progress {
-  bool enabled;
-  double t_end, t_start;
-  Clock::time_point start = Clock::now(), last = start;
-  bool operator()(double t, long long steps) {
-    if (enabled && Clock::now() - last > std::chrono::milliseconds(200)) {
-      last = Clock::now();
-      const double elapsed = std::chrono::duration<double>(last - start).count();
-      std::fprintf(stderr, "\r%s\x1b[K", chute::progress_text(t, t_end, steps, elapsed, t_start).c_str());
-    }
-    return stop_signal == 0;
-  }
-  void done() const {
-    if (enabled) std::fprintf(stderr, "\r\x1b[K");
-  }
-};
-
-/// "out/run.h5" -> "out/run.checkpoint.h5".
-std::string default_checkpoint(const std::string& out) {
-  std::filesystem::path p(out);
-  return (p.parent_path() / (p.stem().string() + ".checkpoint.h5")).string();
-}
-
-struct RunOptions {
-  std::string scenario, out, restart, checkpoint;
-  std::vector<std::string> overrides;
-  bool quiet = false;
-};
-
-int run(RunOptions o) {
-  chute::Checkpoint start;
-  chute::Scenario s;
-  std::string source = o.scenario;
-  if (o.restart.empty()) {
-    s = read_scenario(o.scenario, o.overrides);
-  } else {
-    if (!o.overrides.empty())
-      throw chute::ScenarioError("--set " + o.overrides.front() + ": not allowed with --restart, which continues the "
-                                 "checkpoint's scenario unchanged");
-    start = chute::read_checkpoint(o.restart);
-    s = chute::parse_scenario(start.result.scenario_toml, o.restart + " (scenario of the checkpoint)");
-    if (!o.scenario.empty() && chute::to_toml(read_scenario(o.scenario, {})) != start.result.scenario_toml)
-      throw chute::ScenarioError(o.scenario + ": differs from the scenario of the checkpoint " + o.restart +
-                                 "; allowed: the same scenario, or none");
-    source = o.restart;
-    const chute::Provenance now = chute::this_build(), then = start.result.provenance;
-    if (then.git_revision != now.git_revision || then.compiler != now.compiler || then.build_type != now.build_type)
-      std::cerr << "chute_sim: warning: " << o.restart << " was computed by build " << then.git_revision << " ("
-                << then.compiler << ", " << then.build_type << "), this is " << now.git_revision << " (" << now.compiler
-                << ", " << now.build_type << "): the continued run is bitwise the uninterrupted one only for the same "
-                << "source and flags\n";
-  }
-  chute::check_memory(s, source.empty() ? "<defaults>" : source, o.overrides);  // before allocating the grid
-  if (o.checkpoint.empty()) o.checkpoint = default_checkpoint(o.out);
-  if (chute::files::same_file(o.checkpoint, o.out))
-    throw CLI::ValidationError("--checkpoint", o.checkpoint + " is the output file; allowed: another file");
-  const bool checkpoints = s.output.checkpoint_interval > 0 || s.output.checkpoint_steps > 0;
-  // refused before spending the run: what cannot be written, what the run reads, what is not ours
-  chute::check_run_files({o.out, checkpoints ? o.checkpoint : "", o.scenario, o.restart});
-
-  const auto make_simulation = [&] {
-    if (o.restart.empty()) return chute::Simulation(s);
-    try {
-      chute::check_checkpoint(s, start);
-      return chute::Simulation(s, start.resume);
-    } catch (const std::invalid_argument& e) {
-      throw chute::OutputError("cannot continue from '" + o.restart + "': " + e.what());
-    }
-  };
-  chute::Simulation sim = make_simulation();
-  chute::CheckpointFile checkpoint(o.checkpoint, o.restart);
-  bool warned = false;
-  // a checkpoint that cannot be written costs the checkpoint, not the run (said once, not at every one)
-  const auto write_checkpoint = [&](chute::Result so_far, const chute::ResumeState& resume) {
-    BlockStopSignals hold;
-    try {
-      checkpoint.write(so_far, resume);
-    } catch (const chute::OutputError& e) {
-      if (!std::exchange(warned, true))
-        std::cerr << "chute_sim: warning: " << e.what() << " (the run goes on; later failures are not reported)\n";
-    }
-  };
-  Progress progress{!o.quiet && isatty(STDERR_FILENO), s.output.t_end, sim.time()};
-  catch_stop_signals();
-  const auto clock = Clock::now();
-  start.result.scenario_toml = chute::to_toml(s);  // carried into every checkpoint and the result
-  chute::Result result = chute::simulate(sim, progress, chute::Checkpoints::from(s.output, write_checkpoint),
-                                         std::move(start.result));
-  const double seconds = std::chrono::duration<double>(Clock::now() - clock).count();
-  progress.done();
-  // interrupted: stopped by a signal, not by a fault, before the end (a signal after the last step changes nothing)
-  const int sig = !result.complete && result.message.rfind("interrupted", 0) == 0 ? int(stop_signal) : 0;
-  if (sig != 0)
-    result.message = std::string("interrupted by ") + signal_name(sig) + " at t = " + chute::time_text(sim.time()) + " s";
-  {
-    BlockStopSignals hold;
-    const chute::ResumeState resume = sim.resume_state();
-    chute::write_result(o.out, result, sig != 0 ? &resume : nullptr);  // an interrupted run can be continued
-  }
-  if (result.complete) checkpoint.remove();  // superseded by the complete output, if this run wrote it
-  if (!result.complete) {
-    std::cerr << "chute_sim: " << source << ": " << result.message << " (output so far in " << o.out
-              << ", complete = 0" << (sig != 0 ? "; continue with --restart " + o.out : std::string()) << ")\n";
-    if (sig != 0) {
-      signal(sig, SIG_DFL);
-      raise(sig);  // the conventional status: terminated by the signal
-    }
-    return 1;
-  }
-  if (!o.quiet) std::cerr << chute::run_summary(source, result.steps, s.numerics.cells, seconds, o.out) << "\n";
-  return 0;
 }
 
 int check(const std::string& path, const std::vector<std::string>& overrides, bool print) {
@@ -241,7 +85,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::string path;
   std::vector<std::string> overrides;
-  RunOptions run_options;
+  chute::RunCommand run_options;
   bool print = false;
   int repeat = 5;
   const auto add_set = [&](CLI::App* cmd) {
@@ -251,9 +95,9 @@ int main(int argc, char** argv) {
   };
 
   CLI::App* run_cmd = app.add_subcommand("run", "run a scenario and write HDF5");
-  RunOptions& ro = run_options;
+  chute::RunCommand& ro = run_options;
   run_cmd->add_option("scenario", ro.scenario, "scenario file (TOML); with --restart optional, must then match");
-  run_cmd->add_option("-o,--output", ro.out, "output file (HDF5)")->required();
+  run_cmd->add_option("-o,--output", ro.output, "output file (HDF5)")->required();
   run_cmd->add_option("--restart", ro.restart, "continue from a checkpoint or the output of an interrupted run");
   run_cmd->add_option("--checkpoint", ro.checkpoint,
                       "checkpoint file, written every output.checkpoint_interval s / checkpoint_steps steps "
@@ -289,16 +133,21 @@ int main(int argc, char** argv) {
     return usage_error(e);
   }
   try {
-    if (*run_cmd) {
-      if (ro.scenario.empty() && ro.restart.empty()) throw CLI::RequiredError("scenario (or --restart)");
-      if (ro.out.empty()) throw CLI::ValidationError("-o,--output", "the file name is empty");
-      return run(ro);
+    if (*run_cmd) {  // io/run_command.hpp, as `chute run`
+      const chute::CommandEnd end = chute::run_command(ro, "chute_sim", [](const std::string& text) {
+        std::fputs(text.c_str(), stderr);
+      });
+      if (end.signal != 0) chute::end_by_signal(end.signal);  // the conventional status: ended by the signal
+      return end.status;
     }
     if (*check_cmd) return check(path, overrides, print);
     if (*bench_cmd) return bench(path, overrides, repeat);
     if (*keys_cmd) return keys(key_names);
   } catch (const CLI::ParseError& e) {
     return usage_error(e);
+  } catch (const chute::UsageError& e) {
+    std::cerr << "chute_sim: " << e.what() << " (see chute_sim --help)\n";
+    return 2;
   } catch (const chute::ScenarioError& e) {
     std::cerr << "chute_sim: " << e.what() << "\n";
     return 2;

@@ -21,7 +21,6 @@ import argparse
 import os
 import signal
 import sys
-import threading
 import time
 import warnings
 
@@ -29,115 +28,23 @@ import numpy as np
 
 from . import _core
 from .results import load
-from .run import resume, run
+from .run import run
 from .scenario import Scenario, ScenarioError
 
 
-class _StopSignals:
-    """SIGINT, SIGTERM and SIGHUP stop ``chute run`` as Ctrl-C does, as they stop chute_sim: the first
-    raises KeyboardInterrupt naming it (the run writes its output so far, restartable); later ones
-    wait, so that the output is written whole."""
-
-    NAMES = ("SIGINT", "SIGTERM", "SIGHUP")
-
-    def __enter__(self):
-        self.signal = None
-        self._before = {}
-        if threading.current_thread() is threading.main_thread():  # handlers can only be set there
-            for sig in (getattr(signal, name) for name in self.NAMES if hasattr(signal, name)):
-                self._before[sig] = signal.signal(sig, self._handle)
-        return self
-
-    def _handle(self, sig, frame):
-        if self.signal is None:
-            self.signal = signal.Signals(sig)
-            raise KeyboardInterrupt(self.signal.name)
-
-    def __exit__(self, *exc):
-        for sig, before in self._before.items():
-            signal.signal(sig, before)
-
-    def end_process(self) -> int:
-        """End by the signal, as the shell expects (status 128 + n)."""
-        sys.stderr.flush()
-        signal.signal(self.signal, signal.SIG_DFL)
-        os.kill(os.getpid(), self.signal)
-        return 128 + self.signal
-
-
 def _run(args) -> int:
-    if args.restart is None and args.scenario is None:
-        print("chute run: error: give a scenario file or --restart CHECKPOINT", file=sys.stderr)
+    """chute_sim run's command (io/run_command.hpp): the same files, signals, progress line and messages."""
+    try:
+        status, sig = _core.run_command(args.scenario or "", args.output, args.restart or "", args.checkpoint or "",
+                                        args.set, args.quiet)
+    except _core.UsageError as e:
+        print(f"chute run: error: {e}", file=sys.stderr)
         return 2
-    if not args.output:
-        print("chute run: error: -o/--output: the file name is empty", file=sys.stderr)
-        return 2
-    # as chute_sim: checkpoints go to OUT.checkpoint.h5 unless told otherwise
-    checkpoint = args.checkpoint or os.path.join(os.path.dirname(args.output),
-                                                 os.path.splitext(os.path.basename(args.output))[0] + ".checkpoint.h5")
-    if _core.same_file(checkpoint, args.output):
-        print(f"chute run: error: --checkpoint {checkpoint} is the output file; allowed: another file", file=sys.stderr)
-        return 2
-    if args.restart is not None and args.set:
-        raise ScenarioError(f"--set {args.set[0]}: not allowed with --restart, which continues the checkpoint's "
-                            "scenario unchanged")
-    source = args.restart or args.scenario
-    start = time.perf_counter()
-    # a restart's pace counts from the checkpoint's time, the first one reported
-    progress = _ProgressLine(start, None if args.restart else 0.0) if not args.quiet and sys.stderr.isatty() else False
-    with _StopSignals() as stop:
-        try:  # the output is written by the run, also when a signal stops it (then with the state to continue from)
-            if args.restart is None:
-                scenario = Scenario._read(args.scenario, tuple((item, "--set") for item in args.set))
-                result = run(scenario, checkpoint=checkpoint, output=args.output, progress=progress)
-            else:
-                if args.scenario is not None:
-                    expected = load(args.restart).scenario.toml
-                    if Scenario.from_toml(args.scenario).toml != expected:
-                        raise ScenarioError(f"{args.scenario}: differs from the scenario of the checkpoint "
-                                            f"{args.restart}; allowed: the same scenario, or none")
-                result = resume(args.restart, checkpoint=checkpoint, output=args.output, progress=progress)
-        except KeyboardInterrupt as e:
-            if stop.signal is None:
-                raise
-            message = str(e)
-            if message.startswith("interrupted by "):  # the run wrote its output so far
-                message += f" (output so far in {args.output}, complete = 0; continue with --restart {args.output})"
-            else:  # before the run started
-                message = f"interrupted by {stop.signal.name} before the run"
-            print(f"chute: {source}: {message}", file=sys.stderr)
-            return stop.end_process()
-        finally:
-            if progress:
-                progress.clear()
-    seconds = time.perf_counter() - start
-    if not result.complete:
-        print(f"chute: {source}: {result.message} (output so far in {args.output}, complete = 0)",
-              file=sys.stderr)
-        return 1
-    if not args.quiet:
-        print(_core.run_summary(source, result.steps, result.x.size, seconds, args.output), file=sys.stderr)
-    return 0
-
-
-class _ProgressLine:
-    """chute_sim's progress line on the terminal (stderr), redrawn at most five times a second: the
-    simulated time, the share done, the steps, and the time left at the pace so far."""
-
-    def __init__(self, start: float, t_start: float | None):
-        self.start, self.t_start, self.last = start, t_start, 0.0
-
-    def __call__(self, t: float, t_end: float, steps: int) -> None:
-        now = time.perf_counter()
-        if self.t_start is None:
-            self.t_start = t
-        if now - self.last >= 0.2:
-            self.last = now
-            line = _core.progress_text(t, t_end, steps, now - self.start, self.t_start)
-            print(f"\r{line}\x1b[K", end="", file=sys.stderr, flush=True)
-
-    def clear(self) -> None:
-        print("\r\x1b[K", end="", file=sys.stderr, flush=True)
+    if sig:  # stopped by a signal: end by it, as the shell expects (status 128 + n)
+        sys.stderr.flush()
+        signal.signal(sig, signal.SIG_DFL)
+        os.kill(os.getpid(), sig)
+    return status
 
 
 def _look(args) -> dict:
@@ -326,7 +233,7 @@ def parser() -> argparse.ArgumentParser:
     r.add_argument("-o", "--output", required=True, help="output file (HDF5)")
     r.add_argument("--restart", metavar="CHECKPOINT", help="continue from a checkpoint or an interrupted run's output")
     r.add_argument("--checkpoint", metavar="FILE", help="write checkpoints here (every output.checkpoint_interval s "
-                   "or checkpoint_steps steps, and on Ctrl-C); removed when the run completes")
+                   "or checkpoint_steps steps; default OUTPUT with .checkpoint.h5); removed when the run completes")
     r.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="override a scenario key (value in TOML syntax); repeatable")
     r.add_argument("-q", "--quiet", action="store_true", help="no progress line or summary")

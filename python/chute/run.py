@@ -68,8 +68,10 @@ def resume(path: str | os.PathLike, *, checkpoint: str | os.PathLike | None = No
            output: str | os.PathLike | None = None, progress: Progress = False) -> Result:
     """Continue the run saved in ``path`` (a checkpoint, or the output of an interrupted
     ``chute_sim run``) to its output.t_end; the Result is the whole run. Raises OutputError if the
-    file holds no state to continue from. ``checkpoint``, ``output`` and ``progress`` as for
-    :func:`run`; both files may be ``path`` itself (continuing in place)."""
+    file holds no state to continue from; warns (RuntimeWarning) when another build computed it, as the
+    continued run is then bitwise the uninterrupted one only for the same source and flags.
+    ``checkpoint``, ``output`` and ``progress`` as for :func:`run`; both files may be ``path`` itself
+    (continuing in place)."""
     path = checked_text(path, "checkpoint to resume", OutputError, path=True)
     checkpoint, output = _path(checkpoint, "checkpoint"), _path(output, "output")
     with _reporter(progress) as report:

@@ -15,6 +15,8 @@
 #include "chute/chute.hpp"
 #include "chute/exact.hpp"
 #include "chute/io/hdf5.hpp"
+#include "chute/io/run_command.hpp"
+#include "chute/io/run_session.hpp"
 #include "chute/io/scenario_toml.hpp"
 #include "chute/progress.hpp"
 
@@ -128,16 +130,6 @@ chute::Result from_dict(const py::dict& d) {
 
 // --- entry points ---
 
-/// The message of a run stopped by a Python signal handler: "interrupted by SIGTERM at t = 1.2 s" when
-/// it raised KeyboardInterrupt (whose argument names the signal, as `chute run`'s handlers do; plain
-/// Ctrl-C: SIGINT), else simulate's own.
-std::string interruption(const py::error_already_set& e, const chute::Simulation& sim, const std::string& own) {
-  if (!e.matches(PyExc_KeyboardInterrupt)) return own;
-  const std::string arg = py::str(e.value());
-  const std::string name = arg.rfind("SIG", 0) == 0 ? arg : "SIGINT";
-  return "interrupted by " + name + " at t = " + chute::time_text(sim.time()) + " s";
-}
-
 /// `key=value` overrides and who gave them ("--set", "with_values"), as Python passes them.
 using Overrides = std::vector<std::pair<std::string, std::string>>;
 
@@ -147,72 +139,57 @@ std::vector<chute::Override> overrides_of(const Overrides& given) {
   return out;
 }
 
-/// Runs sim to the end with the GIL released, taking it back at most every 0.1 s of wall time to poll
-/// for Ctrl-C and to call `report(t, t_end, steps)` if given (an exception it raises stops the run as Ctrl-C
-/// does, and is raised after the output is written). The files
-/// are checked first (check_run_files). With a checkpoint path, checkpoints are written as the
-/// scenario's output keys say. With an output path the result is written there as by chute_sim: when
-/// Ctrl-C stops the run, with the state to continue from, and when the run completes the checkpoint is
-/// removed if this run wrote it; without one, Ctrl-C writes one more checkpoint. Then
-/// KeyboardInterrupt("interrupted by SIGINT at t = ... s") is raised.
-py::dict execute(chute::Simulation& sim, chute::RunFiles files, const std::optional<py::function>& report,
-                 chute::Result so_far = {}) {
-  const chute::Scenario& s = sim.scenario();
-  const bool periodic = s.output.checkpoint_interval > 0 || s.output.checkpoint_steps > 0;
-  if (!files.output.empty() && !periodic) files.checkpoint.clear();  // the output takes the state on Ctrl-C
-  chute::check_run_files(files);
+/// Runs a session (io/run_session.hpp) with the GIL released, taking it back at most every 0.1 s of
+/// wall time to poll for Ctrl-C and to call `report(t, t_end, steps)` if given (an exception it raises
+/// stops the run as Ctrl-C does, and is raised after the output is written), and for every file write
+/// (HDF5 is serial: no other Python thread may use it meanwhile). A stop by a Python signal handler
+/// that raised KeyboardInterrupt names the signal (its argument, as `chute run`'s handlers give it;
+/// plain Ctrl-C: SIGINT): KeyboardInterrupt("interrupted by SIGINT at t = ... s") is raised. A checkpoint
+/// that cannot be written is a RuntimeWarning once the run has ended (the run goes on).
+py::dict execute(chute::RunSession& session, const std::optional<py::function>& report) {
   using Clock = std::chrono::steady_clock;
   Clock::time_point last = Clock::now();
-  bool interrupted = false;
-  auto progress = [&](double t, long long steps) {
+  const double t_end = session.scenario().output.t_end;
+  std::optional<py::error_already_set> stop;  // the exception that stopped the run
+  std::string checkpoint_failure;
+  chute::RunHooks hooks;
+  hooks.proceed = [&](double t, long long steps) {
     if (Clock::now() - last < std::chrono::milliseconds(100)) return true;
-    last = Clock::now();
     py::gil_scoped_acquire gil;
-    interrupted = PyErr_CheckSignals() != 0;  // sets KeyboardInterrupt (or the handler's error)
-    if (!interrupted && report) {
+    last = Clock::now();  // once the GIL is held: the reports come at least 0.1 s apart however long that took
+    bool stopped = PyErr_CheckSignals() != 0;  // sets KeyboardInterrupt (or the handler's error)
+    if (!stopped && report) {
       try {
-        (*report)(t, sim.scenario().output.t_end, steps);
+        (*report)(t, t_end, steps);
       } catch (py::error_already_set& e) {
         e.restore();  // taken up below as the signal handler's error would be
-        interrupted = true;
+        stopped = true;
       }
     }
-    return !interrupted;
+    if (stopped) stop.emplace();  // takes the pending exception
+    return !stopped;
   };
-  chute::CheckpointFile checkpoint(files.checkpoint, files.restart);
-  std::string checkpoint_failure;  // a checkpoint that cannot be written costs the checkpoint, not the run
-  const auto write_checkpoint = [&](const chute::Result& r, const chute::ResumeState& resume) {
-    py::gil_scoped_acquire gil;  // HDF5 is serial: no other Python thread may use it meanwhile
-    try {
-      checkpoint.write(r, resume);
-    } catch (const chute::OutputError& e) {
-      if (checkpoint_failure.empty()) checkpoint_failure = e.what();
-    }
+  hooks.writing = [](const std::function<void()>& write) {
+    py::gil_scoped_acquire gil;
+    write();
   };
-  chute::Checkpoints checkpoints;
-  if (!files.checkpoint.empty()) checkpoints = chute::Checkpoints::from(s.output, write_checkpoint);
+  hooks.checkpoint_failed = [&](const std::string& why) { checkpoint_failure = why; };
+  hooks.stopped_by = [&]() -> std::string {
+    py::gil_scoped_acquire gil;
+    if (!stop->matches(PyExc_KeyboardInterrupt)) return "";
+    const std::string arg = py::str(stop->value());
+    return arg.rfind("SIG", 0) == 0 ? arg : "SIGINT";
+  };
   chute::Result result;
-  so_far.scenario_toml = chute::to_toml(s);  // carried into every checkpoint and the result
   {
     py::gil_scoped_release nogil;
-    result = chute::simulate(sim, progress, checkpoints, std::move(so_far));
+    result = session.run(hooks);
   }
-  std::optional<py::error_already_set> stop;
-  if (interrupted) {
-    stop.emplace();  // takes the pending exception
-    result.message = interruption(*stop, sim, result.message);
-  }
-  if (!files.output.empty()) {
-    const chute::ResumeState resume = sim.resume_state();
-    chute::write_result(files.output, result, interrupted ? &resume : nullptr);
-    if (result.complete) checkpoint.remove();
-  } else if (interrupted && !files.checkpoint.empty()) {
-    write_checkpoint(result, sim.resume_state());
-  }
+  if (!stop && PyErr_CheckSignals() != 0) stop.emplace();  // a Ctrl-C after the last poll is not lost
   if (!checkpoint_failure.empty() &&
       PyErr_WarnEx(PyExc_RuntimeWarning, (checkpoint_failure + " (the run went on)").c_str(), 1) < 0)
     throw py::error_already_set();  // warnings turned into errors
-  if (stop && stop->matches(PyExc_KeyboardInterrupt)) {
+  if (stop && stop->matches(PyExc_KeyboardInterrupt) && !result.complete) {
     PyErr_SetString(PyExc_KeyboardInterrupt, result.message.c_str());
     throw py::error_already_set();
   }
@@ -225,34 +202,38 @@ py::dict run(const std::string& text, const std::string& source, const Overrides
              const std::string& output, const std::optional<py::function>& report) {
   const std::vector<chute::Override> overrides = overrides_of(given);
   const chute::Scenario s = chute::parse_scenario_given(text, source, overrides);
-  chute::check_memory(s, source, overrides);  // before the Simulation allocates anything
   if (h0.has_value() != u0.has_value()) throw py::value_error("give both initial h and u, or neither");
-  const auto initial = [&] {
-    try {
-      return chute::initial_state(s, to_eigen(*h0, "h"), to_eigen(*u0, "u"));
-    } catch (const std::invalid_argument& e) {  // wrong length, NaN, h < 0
-      throw chute::ScenarioError(e.what());
-    }
-  };
-  chute::Simulation sim = h0 ? chute::Simulation(s, initial()) : chute::Simulation(s);
-  return execute(sim, {output, checkpoint, source, ""}, report);
+  const chute::RunFiles files{output, checkpoint, source, ""};
+  if (!h0) {
+    chute::RunSession session(s, source, overrides, files);
+    return execute(session, report);
+  }
+  const Eigen::ArrayXd h = to_eigen(*h0, "h"), u = to_eigen(*u0, "u");
+  chute::RunSession session(s, source, overrides, files, &h, &u);
+  return execute(session, report);
 }
 
 py::dict resume(const std::string& path, const std::string& checkpoint, const std::string& output,
                 const std::optional<py::function>& report) {
-  chute::Checkpoint start = chute::read_checkpoint(path);
-  const chute::Scenario s = chute::parse_scenario(start.result.scenario_toml, path + " (scenario of the checkpoint)");
-  chute::check_memory(s, path);
-  const auto make_simulation = [&] {
-    try {
-      chute::check_checkpoint(s, start);
-      return chute::Simulation(s, start.resume);
-    } catch (const std::invalid_argument& e) {
-      throw chute::OutputError("cannot continue from '" + path + "': " + e.what());
-    }
+  chute::RunSession session = chute::RunSession::resume({output, checkpoint, "", path});
+  if (!session.other_build_warning().empty() &&
+      PyErr_WarnEx(PyExc_RuntimeWarning, session.other_build_warning().c_str(), 1) < 0)
+    throw py::error_already_set();
+  return execute(session, report);
+}
+
+/// `chute run`: the command of chute_sim run (io/run_command.hpp), its messages written to sys.stderr.
+/// Returns (exit status, the signal the process is to end by or 0).
+std::pair<int, int> run_command(chute::RunCommand command) {
+  const auto print = [](const std::string& text) {
+    py::gil_scoped_acquire gil;
+    const py::object err = py::module_::import("sys").attr("stderr");
+    err.attr("write")(text);
+    err.attr("flush")();
   };
-  chute::Simulation sim = make_simulation();
-  return execute(sim, {output, checkpoint, "", path}, report, std::move(start.result));
+  py::gil_scoped_release nogil;
+  const chute::CommandEnd end = chute::run_command(std::move(command), "chute", print);
+  return {end.status, end.signal};
 }
 
 }  // namespace
@@ -263,6 +244,7 @@ PYBIND11_MODULE(_core, m) {
   m.attr("max_scenario_bytes") = chute::scenario_io::max_scenario_bytes;
 
   auto scenario_error = py::register_exception<chute::ScenarioError>(m, "ScenarioError", PyExc_ValueError);
+  py::register_exception<chute::UsageError>(m, "UsageError", PyExc_ValueError);
   auto output_error = py::register_exception<chute::OutputError>(m, "OutputError", PyExc_OSError);
   scenario_error.attr("__module__") = "chute";
   scenario_error.attr("__doc__") = "A scenario key is unknown, of the wrong type or out of range.";
@@ -349,6 +331,18 @@ PYBIND11_MODULE(_core, m) {
   m.def("resume", &resume, py::arg("path"), py::arg("checkpoint") = "", py::arg("output") = "",
         py::arg("report") = py::none(),
         "Continue the run of a checkpoint file (or of an interrupted run's output); return the result dict.");
+  m.def(
+      "run_command",
+      [](const std::string& scenario, const std::string& output, const std::string& restart, const std::string& checkpoint,
+         const std::vector<std::string>& overrides, bool quiet) {
+        return run_command({scenario, output, restart, checkpoint, overrides, quiet});
+      },
+      py::arg("scenario"), py::arg("output"), py::arg("restart") = "", py::arg("checkpoint") = "",
+      py::arg("overrides") = std::vector<std::string>{}, py::arg("quiet") = false,
+      "`chute run`, as chute_sim run: the stop signals, the progress line and the messages (on sys.stderr).\n"
+      "Return (exit status, signal to end the process by, or 0); UsageError and ScenarioError: status 2.");
+  m.def("files_read", [] { return chute::h5detail::files_read().load(); },
+        "How many result files this process has begun to read (for tests: a checkpoint is read once).");
   m.def(
       "save",
       [](const std::filesystem::path& path, const py::dict& result) {

@@ -1,5 +1,6 @@
 // HDF5 output: round trip, atomic writes, and clear errors for files we did not write.
 #include "chute/io/hdf5.hpp"
+#include "chute/io/provenance.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/resource.h>

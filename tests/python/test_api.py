@@ -245,7 +245,8 @@ def test_earlier_files_load_with_todays_series_names(name):
 
 
 def test_an_earlier_checkpoint_continues_with_deposit_lengths(tmp_path):
-    again = chute.resume(EARLIER / "earlier_checksummed_checkpoint.h5", output=tmp_path / "out.h5")
+    with pytest.warns(RuntimeWarning, match="was computed by build"):  # an earlier build's
+        again = chute.resume(EARLIER / "earlier_checksummed_checkpoint.h5", output=tmp_path / "out.h5")
     assert again.complete and again.steps == 46 and again.provenance["restarts"] == 1
     lengths = again.series.deposit_length
     assert np.isnan(lengths[0]) and not np.isnan(lengths[-1])  # the rows before the checkpoint were not recorded

@@ -225,7 +225,8 @@ def test_earlier_files_load_and_restart(scenario, tmp_path):
     assert r.complete and r.materials == ("grey", "white") and r.steps == 46
     with h5py.File(EARLIER / "earlier_result.h5") as f:
         assert "checksums" not in f.attrs and not f["h"].fletcher32
-    again = chute.resume(EARLIER / "earlier_checkpoint.h5")
+    with pytest.warns(RuntimeWarning, match="was computed by build"):  # an earlier build's
+        again = chute.resume(EARLIER / "earlier_checkpoint.h5")
     assert again.complete and again.steps == 46 and again.provenance["restarts"] == 1
     assert list(again.time) == [0.2, 0.4]
 
@@ -234,7 +235,8 @@ def test_an_earlier_checkpoint_at_the_largest_step_count_stops_with_a_fault(tmp_
     """Both step counts set alike pass the checks; the time loop then stops instead of overflowing."""
     def largest(f):
         f.attrs["steps"] = f["resume"].attrs["steps"] = np.int64(2**63 - 1)
-    r = chute.resume(edited(EARLIER / "earlier_checkpoint.h5", tmp_path, largest))
+    with pytest.warns(RuntimeWarning, match="was computed by build"):
+        r = chute.resume(edited(EARLIER / "earlier_checkpoint.h5", tmp_path, largest))
     assert not r.complete and "the step count cannot grow further" in r.message and r.steps == 2**63 - 1
 
 

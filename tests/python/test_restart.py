@@ -60,17 +60,24 @@ def wait_for(path, process, seconds=60):
         time.sleep(0.005)
 
 
+def stopped_by_signal(program, scenario, out, sig):
+    """Runs `program run SCENARIO -o OUT -q`, sends it sig once its first checkpoint is written; its exit
+    status and standard error."""
+    p = subprocess.Popen(command(program) + ["run", str(scenario), "-o", str(out), "-q"],
+                         stderr=subprocess.PIPE, text=True)
+    wait_for(out.with_name(out.stem + ".checkpoint.h5"), p)
+    p.send_signal(sig)
+    _, err = p.communicate(timeout=120)
+    return p.returncode, err
+
+
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM, signal.SIGHUP], ids=["SIGINT", "SIGTERM", "SIGHUP"])
 @pytest.mark.parametrize("program", ["chute_sim", "chute"])
 def test_signal_flushes_a_valid_incomplete_file_that_restarts_bitwise(program, sig, long_scenario, uninterrupted,
                                                                       tmp_path):
-    out, checkpoint = tmp_path / "run.h5", tmp_path / "run.checkpoint.h5"
-    p = subprocess.Popen(command(program) + ["run", str(long_scenario), "-o", str(out), "-q"],
-                         stderr=subprocess.PIPE, text=True)
-    wait_for(checkpoint, p)
-    p.send_signal(sig)
-    _, err = p.communicate(timeout=60)
-    assert p.returncode == -sig, err  # ended by the signal, as the shell expects (130 / 143 / 129)
+    out = tmp_path / "run.h5"
+    status, err = stopped_by_signal(program, long_scenario, out, sig)
+    assert status == -sig, err  # ended by the signal, as the shell expects (130 / 143 / 129)
     assert err.count("\n") == 1 and f"interrupted by {sig.name}" in err and f"--restart {out}" in err, err
     stopped = chute.load(out)
     assert not stopped.complete and stopped.message.startswith(f"interrupted by {sig.name} at t = ")

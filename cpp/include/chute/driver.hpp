@@ -27,8 +27,10 @@ struct Checkpoints {
 };
 
 /// Runs a scenario to t_end (or on from a checkpoint, with `so_far` its result) and returns everything
-/// recorded (`so_far.scenario_toml` is carried into checkpoints and the result); a numerical fault gives an incomplete result carrying the message. `progress` is called
-/// after every step; returning false stops the run (the result says "interrupted").
+/// recorded (`so_far.scenario_toml` and `.provenance` are carried into checkpoints and the result); a
+/// numerical fault gives an incomplete result carrying the message. `progress` is called after every
+/// step; returning false stops the run (the result says "interrupted"). The run session
+/// (io/run_session.hpp) adds the files, the stop signals and the provenance.
 template <class Progress>
 Result simulate(Simulation& sim, Progress&& progress, const Checkpoints& checkpoints = {}, Result so_far = {}) {
   using Clock = std::chrono::steady_clock;
@@ -53,12 +55,9 @@ Result simulate(Simulation& sim, Progress&& progress, const Checkpoints& checkpo
   } recorder(std::move(so_far));
   recorder.progress = &progress, recorder.checkpoints = &checkpoints, recorder.sim = &sim;
   recorder.last_steps = sim.steps();
-  Provenance& provenance = recorder.result.provenance;
-  const bool resumed = !recorder.result.series.time.empty();
-  const std::string started = resumed ? provenance.started : utc_now();
-  const long long restarts = resumed ? provenance.restarts + 1 : 0;
-  provenance = this_build();
-  provenance.started = started, provenance.restarts = restarts;
+  // a continued run counts one restart more (the build, host and times: io/provenance.hpp)
+  long long& restarts = recorder.result.provenance.restarts;
+  restarts = recorder.result.series.time.empty() ? 0 : restarts + 1;
   recorder.result.message.clear();  // of the checkpoint
   try {
     recorder.result.complete = sim.run(recorder);
@@ -67,7 +66,6 @@ Result simulate(Simulation& sim, Progress&& progress, const Checkpoints& checkpo
     recorder.result.complete = false;
     recorder.result.message = e.what();
   }
-  recorder.result.provenance.finished = utc_now();
   return recorder.so_far(sim);
 }
 

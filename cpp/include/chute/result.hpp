@@ -2,11 +2,7 @@
 /// diagnostics. The in-memory form shared by the time loop, the HDF5 writer and the bindings.
 #pragma once
 
-#include <unistd.h>
-
 #include <Eigen/Core>
-#include <chrono>
-#include <ctime>
 #include <string>
 #include <vector>
 
@@ -27,46 +23,14 @@ struct Series {
   std::size_t size() const { return time.size(); }
 };
 
-/// Where a result came from: the program that computed it and when (root attributes of the file).
+/// Where a result came from: the program that computed it and when (root attributes of the file);
+/// gathered by io/provenance.hpp.
 struct Provenance {
   std::string version, build_type, git_revision, compiler;  // of the build that ran it
   std::string host;                                         // machine of the last run segment
   std::string started, finished;                            // UTC, ISO 8601; started is the first segment's
   long long restarts = 0;                                   // times the run was continued from a checkpoint
 };
-
-/// The current time, UTC, as ISO 8601 to the second: "2026-12-15T09:30:00Z".
-inline std::string utc_now() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[32];
-  return std::string(buf, std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm));
-}
-
-/// This build, from the definitions the CMake target chute::chute sets (git revision at configure time).
-inline Provenance this_build() {
-  Provenance p;
-#ifdef CHUTE_VERSION
-  p.version = CHUTE_VERSION;
-#endif
-#ifdef CHUTE_BUILD_TYPE
-  p.build_type = CHUTE_BUILD_TYPE;
-#endif
-#ifdef CHUTE_GIT_REVISION
-  p.git_revision = CHUTE_GIT_REVISION;
-#endif
-#if defined(__clang__)
-  p.compiler = "clang " __clang_version__;
-#elif defined(__GNUC__)
-  p.compiler = "gcc " __VERSION__;
-#endif
-  for (std::string* field : {&p.version, &p.build_type, &p.git_revision, &p.compiler})
-    if (field->empty()) *field = "unknown";
-  char host[256] = {};
-  p.host = gethostname(host, sizeof host - 1) == 0 ? host : "unknown";
-  return p;
-}
 
 struct Result {
   Eigen::ArrayXd x;                 // m, cell centres

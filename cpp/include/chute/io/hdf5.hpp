@@ -35,6 +35,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cerrno>
 #include <chrono>
@@ -1235,8 +1236,16 @@ inline TrialRead trial_read(const std::string& path, double seconds) {
   return {child.text.substr(0, end), child.text.substr(end + 1)};
 }
 
+/// Result files this process has begun to read (read_result, read_checkpoint), each counted once however
+/// many times HDF5 opens it: for the tests that a run reads its checkpoint once.
+inline std::atomic<long long>& files_read() {
+  static std::atomic<long long> count{0};
+  return count;
+}
+
 /// read_result, and in `resume_why` why the trial read could not read the resume group ("" if it could).
 inline Result read_result(const std::string& path, std::string& resume_why) {
+  ++files_read();
   try {
     namespace fs = std::filesystem;
     std::error_code ec;
