@@ -12,8 +12,8 @@
 #include <string_view>
 #include <vector>
 
+#include "chute/driver.hpp"
 #include "chute/exact.hpp"
-#include "chute/simulation.hpp"
 #include "support.hpp"
 
 using namespace chute;

@@ -14,7 +14,7 @@
 #include <utility>
 #include <vector>
 
-#include "chute/simulation.hpp"
+#include "chute/driver.hpp"
 
 namespace chute {
 

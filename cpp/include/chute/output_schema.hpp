@@ -1,5 +1,5 @@
 /// The output schema: every quantity a run records, with its unit, the long_name its file carries, its
-/// meaning for people and how it is sampled. The recorder (simulation.hpp), the HDF5 writer and reader
+/// meaning for people and how it is sampled. The recorder (recorder.hpp), the HDF5 writer and reader
 /// (io/), the memory estimate (resources.hpp), the Python Result (through the bindings) and README's output
 /// table iterate these tables. Adding a series quantity: a row of series_quantities, its Series column
 /// (result.hpp) and its computation (a Diagnostics member set by diagnose()); the static_asserts below

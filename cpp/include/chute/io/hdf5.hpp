@@ -5,6 +5,7 @@
 /// (io/hdf5_sandbox.hpp). Safe to call from several threads: every use of HDF5 holds one lock.
 #pragma once
 
+#include <atomic>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -109,9 +110,17 @@ class CheckpointFile {
 
 namespace h5detail {
 
+/// Result files this process has begun to read (read_result, read_checkpoint): for the tests that a run
+/// reads its checkpoint once.
+inline std::atomic<long long>& files_read() {
+  static std::atomic<long long> count{0};
+  return count;
+}
+
 /// The file at `path` read in a child process (read_in_child), the result and with `resume` the state;
 /// OutputError "cannot read '<path>': ..." if the result cannot be read.
 inline FileRead read_checked(const std::string& path, bool resume) {
+  ++files_read();
   try {
     namespace fs = std::filesystem;
     std::error_code ec;
