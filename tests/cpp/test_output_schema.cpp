@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "chute/simulation.hpp"
+#include "chute/driver.hpp"
 
 using namespace chute;
 
