@@ -11,6 +11,9 @@
 #include <vector>
 
 #include "chute/diagnostics.hpp"
+#if __has_include("chute/revision.hpp")
+#include "chute/revision.hpp"  // CHUTE_GIT_REVISION, written at build time (cmake/chute_revision.cmake)
+#endif
 
 namespace chute {
 
@@ -44,7 +47,7 @@ inline std::string utc_now() {
   return std::string(buf, std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm));
 }
 
-/// This build, from the definitions the CMake target chute::chute sets (git revision at configure time).
+/// This build, from the definitions the CMake target chute::chute sets and its generated chute/revision.hpp.
 inline Provenance this_build() {
   Provenance p;
 #ifdef CHUTE_VERSION
