@@ -8,7 +8,7 @@
     chute study [NAME ...] [-o DIR] [--fast] [--workers N] [--results]   (chute study --list: the studies)
     chute paper [-o DIR] [--fast] [--workers N]   every study, its figure, the paper's claims checked
     chute keys [KEY ...]                          the scenario keys (as chute_sim keys)
-    chute bench [--tiny] [--repeat N] [--markdown FILE] [--figure PNG]   speed, memory, numpy and PyClaw
+    chute bench [--tiny] [--repeat N] [--markdown FILE] [--figure PNG]   from a checkout: benchmarks/bench.py
 
 -o/--output names what a command writes: a file (run, plot, animate: required), or a folder (study,
 paper: by default one named after the command, ./study and ./paper).
@@ -269,9 +269,20 @@ def _keys(args) -> int:
 
 
 def _bench(args) -> int:
-    from . import bench
+    """The benchmark report of docs/benchmarks.md, a developer tool that stays in the checkout
+    (benchmarks/bench.py): found from the working directory up, run with this interpreter."""
+    here = os.path.abspath(os.getcwd())
+    while True:
+        tool = os.path.join(here, "benchmarks", "bench.py")
+        if os.path.isfile(tool):
+            import subprocess
 
-    return bench.main(args)
+            return subprocess.run([sys.executable, tool, *args.options]).returncode
+        if os.path.dirname(here) == here:
+            print("chute: bench runs benchmarks/bench.py of a chute checkout: run it inside one (a scenario's "
+                  "speed on this machine: chute_sim bench SCENARIO)", file=sys.stderr)
+            return 2
+        here = os.path.dirname(here)
 
 
 def _file_name(variant: str) -> str:
@@ -379,11 +390,11 @@ def parser() -> argparse.ArgumentParser:
     k.add_argument("keys", nargs="*", metavar="KEY", help="dotted keys to describe (default: every key, as a Markdown table)")
     k.set_defaults(func=_keys)
 
-    from .bench import add_arguments
-
-    b = sub.add_parser("bench", help="throughput and memory against N, Python overhead, the numpy reference and "
-                                     "PyClaw (docs/benchmarks.md)")
-    add_arguments(b)
+    # every option goes to benchmarks/bench.py as it is (prefix "+": none of them is parsed here)
+    b = sub.add_parser("bench", prefix_chars="+", add_help=False,
+                       help="from a checkout: throughput and memory against N, Python overhead, the numpy reference "
+                            "and PyClaw (benchmarks/bench.py, docs/benchmarks.md; its options: chute bench --help)")
+    b.add_argument("options", nargs=argparse.REMAINDER)
     b.set_defaults(func=_bench)
     return p
 

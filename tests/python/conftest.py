@@ -2,6 +2,8 @@
 
 import os
 import shutil
+import signal
+import sys
 import sysconfig
 from pathlib import Path
 
@@ -13,12 +15,29 @@ matplotlib.use("Agg")
 import chute  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO / "benchmarks"))  # the developer tool benchmarks/bench.py imports as `bench`
 COARSE = {"numerics.cells": 200, "output.t_end": 3.0}
 
 
 def installed_program(name):
     """The program from this environment's scripts folder (where the wheel puts it), else from PATH."""
     return shutil.which(name, path=os.pathsep.join([sysconfig.get_path("scripts"), os.environ.get("PATH", "")]))
+
+
+def restore_sigint():
+    """preexec_fn of a child that a test stops with SIGINT. A shell without job control (`pytest &`, CI
+    scripts) starts a background command with SIGINT ignored, and a child inherits that: Python then
+    installs no KeyboardInterrupt and the signal does nothing. The child gets the default back."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
+@pytest.fixture
+def sigint_raises():
+    """SIGINT raises KeyboardInterrupt in this process during the test, even where pytest was started
+    with SIGINT ignored (restore_sigint); the handler it found is put back afterwards."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)
 
 
 @pytest.fixture(scope="session")

@@ -1,13 +1,13 @@
-"""``chute bench --tiny``: the smoke size CI runs (seconds). Numbers are checked, speed never."""
+"""benchmarks/bench.py through ``chute bench --tiny``: the smoke size CI runs (seconds). Numbers are checked,
+speed never."""
 
 import subprocess
-import sys
 
 import numpy as np
 import pytest
 
-from chute import bench
-from conftest import installed_program
+import bench
+from conftest import REPO, installed_program
 
 
 def test_tiny_bench_prints_every_table(tmp_path):
@@ -15,7 +15,7 @@ def test_tiny_bench_prints_every_table(tmp_path):
     chute = installed_program("chute")
     assert chute, "the chute command is not installed"
     out = subprocess.run([chute, "bench", "--tiny", "--markdown", str(md), "--figure", str(png)],
-                         capture_output=True, text=True, timeout=300)
+                         capture_output=True, text=True, timeout=300, cwd=REPO)
     assert out.returncode == 0, out.stderr
     for title in ("Throughput and memory against N", "Python overhead", "numpy reference", "PyClaw"):
         assert title in out.stdout
@@ -29,8 +29,14 @@ def test_tiny_bench_prints_every_table(tmp_path):
 
 
 def test_bad_sizes_exit_2():
-    out = subprocess.run([installed_program("chute"), "bench", "--sizes", "5"], capture_output=True, text=True)
+    out = subprocess.run([installed_program("chute"), "bench", "--sizes", "5"], capture_output=True, text=True,
+                         cwd=REPO / "docs")  # found from a folder inside the checkout
     assert out.returncode == 2 and "--sizes" in out.stderr
+
+
+def test_outside_a_checkout_chute_bench_says_where_it_runs(tmp_path):
+    out = subprocess.run([installed_program("chute"), "bench", "--tiny"], capture_output=True, text=True, cwd=tmp_path)
+    assert out.returncode == 2 and "benchmarks/bench.py of a chute checkout" in out.stderr and out.stdout == ""
 
 
 def test_throughput_rows_and_memory():

@@ -18,6 +18,7 @@ from matplotlib.patches import Patch
 from matplotlib.text import Text
 from PIL import Image
 
+import bench
 import chute
 import chute.studies as st
 from chute import cli
@@ -202,8 +203,6 @@ def test_chute_animate_frames(coarse_result, coarse, tmp_path, written, capsys):
 
 def test_chute_bench_work_precision_figure():
     """The figure of `chute bench --figure` from a real (chute-only, coarse) peer comparison."""
-    from chute import bench
-
     peers = bench.peer_comparison([200, 800, 3200], repeat=1)
     fig = bench.work_precision_plot(peers)
     check(fig)
@@ -213,8 +212,6 @@ def test_chute_bench_work_precision_figure():
 def test_work_precision_figure_keeps_two_ticks_on_a_narrow_range():
     """Measured CPU times and errors within 1 % of each other (a tiny grid, where overhead dominates)
     still give two labelled ticks on each axis: the range widens to the ticks around it."""
-    from chute import bench
-
     peers = [bench.Measurement("chute", "minmod", 0.45, cells, 10, error, error, [cpu])
              for cells, error, cpu in ((100, 1.01e-3, 0.0101), (200, 1.02e-3, 0.0102))]
     check(bench.work_precision_plot(peers))

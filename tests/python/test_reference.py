@@ -1,11 +1,11 @@
-"""The plain-numpy reference (chute.reference) against the C++ scheme: the same algorithm, and the C++
+"""The plain-numpy reference (reference.py, beside this file) against the C++ scheme: the same algorithm, and the C++
 is built with -ffp-contract=off (no fused multiply-adds, as in numpy), so the same bits."""
 
 import numpy as np
 import pytest
 
 import chute
-from chute import reference
+import reference
 
 TOLERANCE = 0.0  # bitwise; relative to the largest |h| and |u| if ever loosened
 H_LEFT, H_RIGHT, X0, T_END, G = 1.0, 0.1, 0.5, 0.1, 9.81  # Stoker's dam break on [0, 1] m

@@ -1,4 +1,8 @@
-"""``chute bench``: speed, memory and accuracy of chute, measured in one run on this machine.
+"""The benchmark report of docs/benchmarks.md: speed, memory and accuracy of chute, measured in one run.
+
+A developer tool of the checkout (not part of the installed package), run as
+``python benchmarks/bench.py [options]`` or, from the checkout, ``chute bench [options]``; it needs
+chute installed (``bash scripts/setup.sh``) and takes the numpy reference from tests/python/reference.py.
 
 Four tables (docs/benchmarks.md shows them with the numbers of a full run):
 
@@ -6,7 +10,7 @@ Four tables (docs/benchmarks.md shows them with the numbers of a full run):
    repeats), cell-steps per second, CPU time per run and the subprocess's peak resident memory
    (``os.wait4``), for the paper's benchmark and for a channel wet from end to end.
 2. Python overhead: ``chute.run`` against ``chute_sim run`` on the paper case (2000 cells, 10 s).
-3. The plain-numpy reference (``chute.reference``) against the C++: largest difference and CPU time.
+3. The plain-numpy reference (``tests/python/reference.py``) against the C++: largest difference and CPU time.
 4. PyClaw (Clawpack's classic solver: Roe with entropy fix, second order, minmod and MC limiters)
    against chute on the same shallow-water dam break: L1 error against the exact cell averages, CPU
    time (``time.process_time``, set-up excluded, median of repeats) and cell-steps per second. Needs
@@ -19,6 +23,7 @@ frictionless, K = 1 (beta = g = 9.81 m/s^2), zero-gradient ends (no wave reaches
 
 from __future__ import annotations
 
+import argparse
 import math
 import os
 import platform
@@ -34,9 +39,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import _core
-from .run import run
-from .scenario import Scenario
+from chute import Scenario, _core, run
+
+CHECKOUT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 __all__ = ["DamBreak", "throughput", "python_overhead", "reference_check", "peer_comparison", "main"]
 
@@ -371,7 +376,8 @@ def reference_scenarios(tiny: bool) -> dict:
 
 
 def reference_check(tiny: bool = False, repeat: int = 1) -> list:
-    from . import reference
+    sys.path.insert(0, os.path.join(CHECKOUT, "tests", "python"))
+    import reference
 
     out = []
     for name, sc in reference_scenarios(tiny).items():
@@ -430,7 +436,7 @@ def report(tp, overhead, refs, peers, have_pyclaw: bool, repeat: int) -> str:
              ("`chute_sim run`: the whole process (start, parse, run, HDF5 write)", f"{o.run_cpu:.3g}"),
              ("`chute.run` / `chute_sim` simulation", f"{o.python_cpu / o.sim_cpu:.3f}" if o.sim_cpu > 0 else "–")]))
     if refs:
-        parts.append("### numpy reference (`chute.reference`) against the C++\n\n" + _table(
+        parts.append("### numpy reference (`tests/python/reference.py`) against the C++\n\n" + _table(
             ["case", "N", "steps C++ / numpy", "max abs(Δh) / max h", "max abs(Δu) / max abs(u)", "CPU C++ (s)",
              "CPU numpy (s)", "numpy / C++"],
             [(r.case, r.cells, f"{r.steps_cpp} / {r.steps_numpy}", f"{r.max_dh:.1e}", f"{r.max_du:.1e}",
@@ -542,7 +548,7 @@ def work_precision_plot(peers):
 
 def work_precision_figure(peers, path: str) -> None:
     """work_precision_plot, saved to path."""
-    from .plot import save
+    from chute.plot import save
 
     save(work_precision_plot(peers), path, dpi=130)
 
@@ -586,7 +592,11 @@ def add_arguments(p) -> None:
     p.add_argument("--figure", metavar="PNG", help="write the work-precision plot (docs/figures/work_precision.png)")
 
 
-def main(args) -> int:
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="chute bench", description="throughput and memory against N, Python "
+                                "overhead, the numpy reference and PyClaw (docs/benchmarks.md)")
+    add_arguments(p)
+    args = p.parse_args(argv)
     tiny = args.tiny
     repeat = args.repeat or (1 if tiny else 5)
     if repeat < 1:
@@ -628,3 +638,7 @@ def main(args) -> int:
         work_precision_figure(peers, args.figure)
         progress(f"work-precision plot -> {args.figure}")
     return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,5 +1,7 @@
 """A plain-numpy reference of chute's NOC scheme: readable, slow, and the same algorithm as the C++.
 
+The tests' oracle, kept with them (not part of the installed package); benchmarks/bench.py times it.
+
 This module re-implements, with numpy arrays and no C++, one time step of
 ``cpp/include/chute/central_scheme.hpp`` and the time loop of ``simulation.hpp``: the non-oscillatory
 central scheme of Nessyahu & Tadmor (1990) in the non-staggered form of Jiang et al. (1998), as used
@@ -29,14 +31,14 @@ order of ``CentralScheme::step``:
    a single-precision square root as in the C++, landing exactly on each output time.
 
 Every expression keeps the C++'s order of floating-point operations, so that the two agree to
-round-off (``tests/python/test_reference.py`` checks it; ``chute bench`` times them side by side).
+round-off (``tests/python/test_reference.py`` checks it; ``benchmarks/bench.py`` times them side by side).
 
 Not included: the silo gate (``boundary.upstream = "inflow"``: use the C++), the tracers of
 ``inflow.materials``, the series diagnostics, and the numerical-fault checks beyond a non-finite speed.
 Usage::
 
     import chute
-    from chute import reference
+    import reference                            # with tests/python on sys.path (pytest puts it there)
     sc = chute.Scenario.from_toml("scenarios/dam_break.toml").with_values({"numerics.cells": 200})
     x, h, u, steps = reference.run(sc)          # the state at output.t_end
 """
