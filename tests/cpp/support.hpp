@@ -7,6 +7,7 @@
 #include <cmath>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include "chute/chute.hpp"
 
@@ -29,6 +30,13 @@ struct LimiterName {
     return std::string(L::name);
   }
 };
+
+/// The names of chute::all_limiters, for value-parameterised suites (::testing::ValuesIn): a limiter
+/// added to the list is tested by every suite that iterates it.
+inline std::vector<std::string> all_limiter_names() {
+  const std::vector<std::string_view> names = chute::limiter_names();
+  return {names.begin(), names.end()};
+}
 
 inline double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
 

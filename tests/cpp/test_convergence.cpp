@@ -11,6 +11,7 @@
 
 #include "chute/chute.hpp"
 #include "chute/exact.hpp"
+#include "support.hpp"
 
 namespace {
 
@@ -55,7 +56,7 @@ TEST_P(SmoothConvergence, SecondOrder) {
   EXPECT_GT(order[2], 1.8);
 }
 
-INSTANTIATE_TEST_SUITE_P(Limiters, SmoothConvergence, ::testing::Values("minmod", "woodward", "superbee", "vanleer"),
+INSTANTIATE_TEST_SUITE_P(Limiters, SmoothConvergence, ::testing::ValuesIn(chute_test::all_limiter_names()),
                          [](const auto& info) { return info.param; });
 
 }  // namespace
@@ -221,7 +222,7 @@ TEST_P(ExactConvergence, ParabolicCapSpreadingInPlace) {
   EXPECT_GT(std::log2(l1w[2] / l1w[4]) / 2.0, 1.7) << limiter << ": mean interior L1 order, 400 -> 1600 cells";
 }
 
-INSTANTIATE_TEST_SUITE_P(Limiters, ExactConvergence, ::testing::Values("minmod", "woodward", "superbee", "vanleer"),
+INSTANTIATE_TEST_SUITE_P(Limiters, ExactConvergence, ::testing::ValuesIn(chute_test::all_limiter_names()),
                          [](const auto& info) { return info.param; });
 
 }  // namespace

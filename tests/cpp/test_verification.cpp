@@ -416,7 +416,7 @@ TEST_P(Stopping, DeceleratesAtTheFrictionRateAndStopsWithinOneStep) {
 
 INSTANTIATE_TEST_SUITE_P(SlopesAndLimiters, Stopping,
                          ::testing::Combine(::testing::Values(0.0, 10.0, 15.0, 21.0),
-                                            ::testing::Values("minmod", "woodward", "superbee", "vanleer")),
+                                            ::testing::ValuesIn(chute_test::all_limiter_names())),
                          [](const auto& info) {
                            return "zeta" + std::to_string(int(std::get<0>(info.param))) + "_" + std::get<1>(info.param);
                          });
@@ -429,7 +429,7 @@ INSTANTIATE_TEST_SUITE_P(SlopesAndLimiters, Stopping,
 // resting toe delivered their own upwind flux, cells of 10 um to 0.2 mm at the toe kept up to
 // 0.24 m/s (minmod, 35 deg) with a frozen depth (docs/verification.md, "Deposits coming to rest").
 TEST(FrictionalDeposit, AgainstAWallComesToRest) {
-  for (const char* limiter : {"minmod", "woodward", "superbee", "vanleer"})
+  for (const std::string& limiter : chute_test::all_limiter_names())
     for (double zeta : {30.0, 35.0}) {
       const int n = 400;
       Scenario s = channel(1.0, zeta, n, BoundaryKind::wall, BoundaryKind::wall);
@@ -452,7 +452,7 @@ TEST(FrictionalDeposit, AgainstAWallComesToRest) {
       const double s_lo = (p.g_along - p.friction) / (p.k_passive * p.g_normal);
       const double s_hi = (p.g_along + p.friction) / (p.k_active * p.g_normal);
       std::printf("[ deposit %2.0f deg %-8s] max|u| at 8 s: %.1e m/s (h > 1 mm), %.1e m/s (h > 10 um); dh/dx %.3f ... %.3f "
-                  "(bound %.3f ... %.3f)\n", zeta, limiter, moving, film, lo, hi, s_lo, s_hi);
+                  "(bound %.3f ... %.3f)\n", zeta, limiter.c_str(), moving, film, lo, hi, s_lo, s_hi);
       EXPECT_LT(film, 1e-3) << limiter << " " << zeta;
       EXPECT_GE(lo, s_lo * (1.0 - 1e-9)) << limiter << " " << zeta;
       EXPECT_LE(hi, s_hi * (1.0 + 1e-9)) << limiter << " " << zeta;

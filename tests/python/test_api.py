@@ -190,7 +190,7 @@ def test_an_error_in_the_report_stops_the_run_and_keeps_the_output(tmp_path):
     assert chute.resume(tmp_path / "out.h5").complete  # with the state to continue from
 
 
-def test_ctrl_c_stops_a_run_with_a_progress_bar(capsys):
+def test_ctrl_c_stops_a_run_with_a_progress_bar(capsys, sigint_raises):
     threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT)).start()
     with pytest.raises(KeyboardInterrupt, match=r"^interrupted by SIGINT at t = "):
         chute.run(LONG, progress=True)

@@ -1,7 +1,8 @@
-"""Bad input, for every scenario key (parametrised over chute.scenario_keys(), so a new key is covered):
-the CLI exits 2 with one line naming the file, the key and what is allowed, writes nothing, and the
-Python API raises chute.ScenarioError (a ValueError) with the same text. Then the cases between keys,
-malformed TOML, the memory a run needs, and output paths that cannot be written."""
+"""Bad input. The scenario validator is swept over every key in C++ (tests/cpp/test_bad_input.cpp, the
+EveryKey tests); here each kind of its messages crosses each front end once: the CLI exits 2 with one
+line naming the file, the key and what is allowed, writes nothing, and the Python API raises
+chute.ScenarioError (a ValueError) with the same text. Then the cases between keys, malformed TOML,
+the memory a run needs, the Python API's own arguments, and output paths that cannot be written."""
 
 import math
 import os
@@ -39,7 +40,20 @@ def bad_values(key):
     return cases
 
 
-CASES = [(key, value, what) for key in KEYS for value, what in bad_values(key)]
+def one_key_per_kind():
+    """(key, value, what) for the first key of each type of default and each of its bad values: every
+    kind of message the validator gives for a single key, each once (C++ sweeps all the keys)."""
+    kinds, cases = set(), []
+    for key in KEYS:
+        for index, (value, what) in enumerate(bad_values(key)):
+            kind = (type(DEFAULTS[key]), index)
+            if kind not in kinds:
+                kinds.add(kind)
+                cases.append((key, value, what))
+    return cases
+
+
+CASES = one_key_per_kind()
 IDS = [f"{key}={value}" for key, value, _ in CASES]
 
 
@@ -74,7 +88,7 @@ def test_python_api_names_the_file_the_key_and_what_is_allowed(key, value, what,
 
 
 @pytest.mark.skipif(CHUTE_SIM is None, reason="chute_sim is not installed")
-@pytest.mark.parametrize("key, value, what", CASES[::2], ids=IDS[::2])
+@pytest.mark.parametrize("key, value, what", CASES, ids=IDS)
 def test_chute_sim_prints_the_same_one_line_and_writes_nothing(key, value, what, tmp_path):
     path = scenario_file(tmp_path, key, value)
     out = tmp_path / "out.h5"
@@ -86,7 +100,7 @@ def test_chute_sim_prints_the_same_one_line_and_writes_nothing(key, value, what,
     assert check.returncode == 2 and check.stderr == done.stderr and check.stdout == ""
 
 
-@pytest.mark.parametrize("key, value, what", CASES[1::2], ids=IDS[1::2])
+@pytest.mark.parametrize("key, value, what", CASES, ids=IDS)
 def test_chute_command_prints_the_same_one_line_and_writes_nothing(key, value, what, tmp_path, capsys):
     path = scenario_file(tmp_path, key, value)
     assert cli.main(["run", str(path), "-o", str(tmp_path / "out.h5")]) == 2
@@ -94,7 +108,7 @@ def test_chute_command_prints_the_same_one_line_and_writes_nothing(key, value, w
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.toml"]
 
 
-@pytest.mark.parametrize("key", KEYS)
+@pytest.mark.parametrize("key", [KEYS[0], KEYS[-1]])  # every key: EveryKey.MisspelledKeySuggestsIt in C++
 def test_misspelled_key_suggests_it(key, tmp_path):
     section, name = key.split(".")
     path = tmp_path / "typo.toml"
@@ -118,13 +132,28 @@ def parse_allowed(allowed, leaf):
     return None, False, None, False
 
 
-@pytest.mark.parametrize("key", [k for k in KEYS if isinstance(DEFAULTS[k], float)])
+def allowed_range(key):
+    """What a number key advertises as allowed, read from its NaN message."""
+    with pytest.raises(chute.ScenarioError) as info:
+        chute.Scenario.default().with_values({key: math.nan})
+    return str(info.value).split(": allowed ", 1)[1]
+
+
+def one_key_per_range_form():
+    """The first float key of each form of range (which bounds, open or closed): C++ checks every
+    key's range (EveryKey.AdvertisedRangeIsEnforcedAtItsBounds)."""
+    forms = {}
+    for key in (k for k in KEYS if isinstance(DEFAULTS[k], float)):
+        lo, lo_closed, hi, hi_closed = parse_allowed(allowed_range(key), key.split(".")[1])
+        forms.setdefault((lo is None, lo_closed, hi is None, hi_closed), key)
+    return list(forms.values())
+
+
+@pytest.mark.parametrize("key", one_key_per_range_form())
 def test_advertised_range_is_enforced_just_outside(key):
     """The range a key advertises (read from its NaN message) is refused just outside each bound,
     through Scenario.with_values (so Python floats cross as TOML text exactly)."""
-    with pytest.raises(chute.ScenarioError) as info:
-        chute.Scenario.default().with_values({key: math.nan})
-    allowed = str(info.value).split(": allowed ", 1)[1]
+    allowed = allowed_range(key)
     lo, lo_closed, hi, hi_closed = parse_allowed(allowed, key.split(".")[1])
     outside = []
     if lo is not None:

@@ -2,10 +2,10 @@
 slope, friction angles with delta <= phi, earth pressure models, limiters, dam-break and block initial
 states, wall / outflow / inflow ends. Every run completes with h >= 0, finite values, u = 0 in dry
 cells, a mass balance volume(t) = volume(0) + released(t) - outflow(t) that closes to round-off, and
-output that is bitwise the same when run again, and the same from chute_sim with 1 or 2 threads.
+output that is bitwise the same when run again, and the same from chute_sim as from chute.run.
 Fixed examples (derandomized, no database, no deadline): the file runs in well under a minute."""
 
-import os
+import re
 import subprocess
 
 import numpy as np
@@ -105,24 +105,28 @@ def test_positive_finite_conservative_deterministic(sc):
 @pytest.mark.skipif(CHUTE_SIM is None, reason="chute_sim is not installed")
 @settings(PROPERTIES, max_examples=20)
 @given(sc=scenarios())
-def test_chute_sim_gives_the_same_datasets_for_any_thread_count(sc, tmp_path_factory):
-    folder = tmp_path_factory.mktemp("threads")
-    scenario = folder / "s.toml"
+def test_chute_sim_gives_the_same_datasets_as_the_python_api(sc, tmp_path_factory):
+    folder = tmp_path_factory.mktemp("chute_sim")
+    scenario, out = folder / "s.toml", folder / "out.h5"
     scenario.write_text(sc.toml)
-    results = []
-    for threads in ("1", "2"):
-        out = folder / f"out{threads}.h5"
-        done = subprocess.run([CHUTE_SIM, "run", str(scenario), "-o", str(out), "-q"], capture_output=True, text=True,
-                              timeout=120, env={**os.environ, "OMP_NUM_THREADS": threads})
-        assert done.returncode == 0, done.stderr
-        results.append(chute.load(out))
-    one, two = results
-    for name in ("h", "u", "x", "time"):  # datasets, not file bytes: files may carry timestamps
-        np.testing.assert_array_equal(getattr(one, name), getattr(two, name), err_msg=name)
-    for name in one.series:
-        np.testing.assert_array_equal(one.series[name], two.series[name], err_msg=name)
-    # and the same numbers as the Python API
-    np.testing.assert_array_equal(one.h, chute.run(sc).h)
+    done = subprocess.run([CHUTE_SIM, "run", str(scenario), "-o", str(out), "-q"], capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 0, done.stderr
+    written, computed = chute.load(out), chute.run(sc)
+    for name in ("h", "u", "x", "time"):  # datasets, not file bytes: files carry timestamps
+        np.testing.assert_array_equal(getattr(written, name), getattr(computed, name), err_msg=name)
+    for name in computed.series:
+        np.testing.assert_array_equal(written.series[name], computed.series[name], err_msg=name)
+
+
+@pytest.mark.skipif(CHUTE_SIM is None, reason="chute_sim is not installed")
+@pytest.mark.parametrize("binary", ["chute_sim", "_core"])
+def test_no_threads_to_vary_the_result(binary):
+    """The scheme runs on one thread (`#pragma omp simd` with -fopenmp-simd vectorises, it links no
+    OpenMP runtime): no thread count can change a result, so there is none to test."""
+    path = CHUTE_SIM if binary == "chute_sim" else chute._core.__file__
+    libraries = subprocess.run(["ldd", path], capture_output=True, text=True, check=True).stdout
+    assert not re.search(r"lib(g|i)?omp|libtbb|libpthread_workqueue", libraries), libraries
 
 
 # Found by the test above (random examples): superbee at a small Courant number drove a thin layer at
@@ -138,7 +142,7 @@ COLLAPSE = {"channel.length": 1.0, "channel.slope": 0.0, "material.internal_fric
             "initial.velocity": 0.5263081706712964}
 
 
-@pytest.mark.parametrize("limiter", ["minmod", "woodward", "superbee", "vanleer"])
+@pytest.mark.parametrize("limiter", chute.limiter_names())
 @pytest.mark.parametrize("cfl", [0.1, 0.45])
 def test_every_limiter_completes_the_sliding_block(limiter, cfl):
     r = chute.run(chute.Scenario.default().with_values({**COLLAPSE, "numerics.limiter": limiter, "numerics.cfl": cfl}))

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 import chute
+from conftest import restore_sigint
 from test_cli import command
 
 # ~0.5 s of run on this machine; the first checkpoint comes after 1000 steps (a few ms)
@@ -66,7 +67,7 @@ def test_signal_flushes_a_valid_incomplete_file_that_restarts_bitwise(program, s
                                                                       tmp_path):
     out, checkpoint = tmp_path / "run.h5", tmp_path / "run.checkpoint.h5"
     p = subprocess.Popen(command(program) + ["run", str(long_scenario), "-o", str(out), "-q"],
-                         stderr=subprocess.PIPE, text=True)
+                         stderr=subprocess.PIPE, text=True, preexec_fn=restore_sigint)
     wait_for(checkpoint, p)
     p.send_signal(sig)
     _, err = p.communicate(timeout=60)
@@ -147,7 +148,7 @@ def test_ctrl_c_in_python_writes_a_checkpoint_then_raises(tmp_path, long_scenari
         import chute
         chute.run(chute.Scenario.from_toml({str(long_scenario)!r}), checkpoint={str(checkpoint)!r})
     """)
-    p = subprocess.Popen([sys.executable, "-c", script], stderr=subprocess.PIPE, text=True)
+    p = subprocess.Popen([sys.executable, "-c", script], stderr=subprocess.PIPE, text=True, preexec_fn=restore_sigint)
     wait_for(checkpoint, p)
     first = checkpoint.stat().st_mtime_ns
     p.send_signal(signal.SIGINT)

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import chute
-from conftest import REPO
+from conftest import REPO, restore_sigint
 
 
 def test_earth_pressure_coefficients():
@@ -134,7 +134,8 @@ LONG_RUN = """
 
 
 def test_ctrl_c_interrupts_a_run():
-    child = subprocess.Popen([sys.executable, "-c", textwrap.dedent(LONG_RUN)], stdout=subprocess.PIPE, text=True)
+    child = subprocess.Popen([sys.executable, "-c", textwrap.dedent(LONG_RUN)], stdout=subprocess.PIPE, text=True,
+                             preexec_fn=restore_sigint)
     try:
         assert child.stdout.readline().strip() == "running"
         time.sleep(1.0)  # well inside chute.run
@@ -142,6 +143,7 @@ def test_ctrl_c_interrupts_a_run():
         out, _ = child.communicate(timeout=60)
     finally:
         child.kill()
+        child.wait()  # reaped here, not left running into a later test
     assert child.returncode == 0
     assert out.startswith("KeyboardInterrupt")
 
