@@ -11,6 +11,8 @@ cd "$(dirname "$0")/.."
 fuzz_seconds="${CHUTE_FUZZ_SECONDS:-60}"
 jobs="$(nproc)"
 start=$SECONDS
+# through ccache where it is installed (the test set-up): unchanged sources are not compiled again
+if command -v ccache >/dev/null; then export CMAKE_CXX_COMPILER_LAUNCHER=ccache; fi
 
 # Every sanitizer report is fatal and names its stack; leaks are reported at exit.
 export ASAN_OPTIONS="abort_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1"

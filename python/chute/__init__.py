@@ -12,9 +12,9 @@ the NOC central scheme (Pudasaini & Kroener 2008, Phys. Rev. E 78, 041308)::
     chute.plot.panels(res, times=[1.0, 1.53, 2.59])
 """
 
+from . import plot
 from ._core import OutputError, ScenarioError, earth_pressure_coefficients, limiter_names, scenario_keys
 from ._core import version as __version__
-from . import plot
 from .results import Result, Series, load
 from .run import resume, run
 from .scenario import KeyInfo, Scenario, keys

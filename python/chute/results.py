@@ -262,8 +262,8 @@ class Result:
 
 
 # the tables as literal blocks, indented under the docstring's text
-Series.__doc__ = Series.__doc__.format(columns=textwrap.indent(_series_described(), "    "))
-Result.__doc__ = Result.__doc__.format(events=textwrap.indent(_described(EVENTS), "    "))
+Series.__doc__ = (Series.__doc__ or "").format(columns=textwrap.indent(_series_described(), "    "))
+Result.__doc__ = (Result.__doc__ or "").format(events=textwrap.indent(_described(EVENTS), "    "))
 
 
 def load(path: str | os.PathLike) -> Result:

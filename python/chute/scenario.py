@@ -16,7 +16,7 @@ from ._core import ScenarioError
 try:
     import tomllib
 except ModuleNotFoundError:  # Python < 3.11
-    import tomli as tomllib
+    import tomli as tomllib  # type: ignore[no-redef]
 
 __all__ = ["Scenario", "ScenarioError", "KeyInfo", "keys"]
 
@@ -130,6 +130,11 @@ class Scenario:
     """
 
     __slots__ = ("_text", "_source", "_overrides", "_toml", "_data")
+    _text: str                               # set once, by _build
+    _source: str
+    _overrides: tuple[tuple[str, str], ...]  # (key=value, who gave it)
+    _toml: str
+    _data: dict
 
     def __init__(self, text: str = "", source: str = "<defaults>", overrides: Iterable[str] = ()):
         self._build(text, source, _given(overrides, OVERRIDE))

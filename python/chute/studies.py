@@ -23,10 +23,10 @@ and ~0.05 s at 400 cells (``fast=True``). A whole study takes ~5-9 s full and un
 from __future__ import annotations
 
 import concurrent.futures as cf
-from importlib import resources
 import multiprocessing
 import os
 from dataclasses import dataclass, field
+from importlib import resources
 from typing import Any, Mapping
 
 from . import _core, plot

@@ -125,7 +125,7 @@ def test_randomly_damaged_checkpoints_never_restart_to_wrong_results(files, tmp_
                 ok = run_contents(chute.load(out)) == expected
             else:
                 assert r.returncode == 1 and not out.exists(), r.stderr
-                one_line(r.stderr.rstrip("\n"), f"chute_sim: cannot ")
+                one_line(r.stderr.rstrip("\n"), "chute_sim: cannot ")
                 assert str(path) in r.stderr
                 ok = None
         else:
@@ -180,7 +180,7 @@ def refuses_restart(path, match):
     """chute.resume and chute_sim --restart refuse path with one line that contains match."""
     with pytest.raises(chute.OutputError) as info:
         chute.resume(path)
-    one_line(str(info.value), f"cannot ")
+    one_line(str(info.value), "cannot ")
     assert str(path) in str(info.value) and match in str(info.value), str(info.value)
     r = subprocess.run(command("chute_sim") + ["run", "--restart", str(path), "-o", str(path.with_name("out.h5")), "-q"],
                        capture_output=True, text=True)

@@ -87,7 +87,7 @@ def test_series_is_a_read_only_mapping(coarse_result):
     with pytest.raises(AttributeError):
         s.u_max = None
     with pytest.raises(AttributeError, match="no series 'umax'"):
-        s.umax
+        s.umax  # noqa: B018 (the attribute access is what raises)
 
 
 def test_to_xarray_without_xarray_says_how_to_install(coarse_result, monkeypatch):

@@ -107,7 +107,7 @@ def test_inclined_view_tilts_the_bed(coarse_result, tmp_path):
             assert right - left > 20  # the bed falls towards the wall (at 50 deg)
     ax = fig.axes[0]
     assert ax.get_aspect() == 1.0  # true geometry
-    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    x0, x1 = ax.get_xlim()
     assert x1 - x0 == pytest.approx(np.cos(np.radians(50)) + 1.1 * coarse_result.h[-1].max() * np.sin(np.radians(50)),
                                     rel=0.05)
     with pytest.raises(ValueError, match="view must be one of bed, inclined"):

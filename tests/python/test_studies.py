@@ -55,7 +55,7 @@ def test_study_scenarios_have_the_papers_parameters(name):
 
 
 def test_fast_scenarios_are_coarse():
-    for name, study in st.STUDIES.items():
+    for study in st.STUDIES.values():
         if study.available:
             assert {sc.get("numerics.cells") for sc in study.scenarios(fast=True).values()} == {st.FAST_CELLS}
 
