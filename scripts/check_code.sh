@@ -22,7 +22,8 @@ echo "== sanitizer and -Werror build (build/asan)"
 cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
   -DCHUTE_NATIVE=OFF -DCHUTE_SANITIZE=ON -DCHUTE_WERROR=ON -DCHUTE_BUILD_PYTHON=OFF >/dev/null
 cmake --build build/asan -j "$jobs"
-ctest --test-dir build/asan --output-on-failure -j "$jobs"
+# the packaging tests (cmake.*) build a consumer without sanitizers: run once, by scripts/test.sh
+ctest --test-dir build/asan --output-on-failure -j "$jobs" -E "^cmake\\."
 
 echo "== fuzzing the scenario parser (build/fuzz, ${fuzz_seconds} s)"
 cmake -S . -B build/fuzz -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo \
