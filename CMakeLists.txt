@@ -37,20 +37,25 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 # --- the header-only library: physics, limiters, scheme, boundaries, time loop (no I/O) ---
 add_library(chute INTERFACE)
 add_library(chute::chute ALIAS chute)
-# Provenance written into every result file (result.hpp): the git revision comes from a header that the
-# target chute_revision rewrites at build time whenever the revision changed (cmake/chute_revision.cmake).
-set(CHUTE_GENERATED_INCLUDE "${CMAKE_CURRENT_BINARY_DIR}/generated")
-set(_chute_revision_command ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
-    -DOUTPUT=${CHUTE_GENERATED_INCLUDE}/chute/revision.hpp -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/chute_revision.cmake)
-execute_process(COMMAND ${_chute_revision_command})  # so that it exists from the first configure on
-add_custom_target(chute_revision COMMAND ${_chute_revision_command} COMMENT "" VERBATIM)
 target_include_directories(chute INTERFACE
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include> $<BUILD_INTERFACE:${CHUTE_GENERATED_INCLUDE}>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(chute INTERFACE Eigen3::Eigen)
 target_compile_features(chute INTERFACE cxx_std_17)
 target_compile_definitions(chute INTERFACE CHUTE_VERSION="${PROJECT_VERSION}"
                                            CHUTE_BUILD_TYPE="$<IF:$<CONFIG:>,unspecified,$<CONFIG>>")
+
+# Provenance written into every result file (result.hpp): the git revision is defined by one generated
+# object, chute_revision, which the target chute_revision_update rewrites at every build when the revision
+# changed (cmake/chute_revision.cmake); linked into chute's programs, it alone recompiles after a commit.
+set(_chute_revision_source "${CMAKE_CURRENT_BINARY_DIR}/generated/chute_revision.cpp")
+set(_chute_revision_command ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+    -DOUTPUT=${_chute_revision_source} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/chute_revision.cmake)
+execute_process(COMMAND ${_chute_revision_command})  # so that it exists from the first configure on
+add_custom_target(chute_revision_update COMMAND ${_chute_revision_command} BYPRODUCTS ${_chute_revision_source}
+                  COMMENT "" VERBATIM)
+add_library(chute_revision OBJECT ${_chute_revision_source})
+set_target_properties(chute_revision PROPERTIES POSITION_INDEPENDENT_CODE ON)  # also into the module _core
+add_dependencies(chute_revision chute_revision_update)
 
 # --- scenario files (TOML, toml++) and HDF5 output: separate targets so numerics never see them ---
 # Required by chute's own programs and tests; for a project that only takes the library in, defined
@@ -111,8 +116,8 @@ endif()
 if(CHUTE_BUILD_APPS)
   find_package(CLI11 REQUIRED)
   add_executable(chute_sim apps/chute_sim.cpp)
-  target_link_libraries(chute_sim PRIVATE chute::hdf5 CLI11::CLI11 chute_optimise chute_warnings chute_sanitize)
-  add_dependencies(chute_sim chute_revision)
+  target_link_libraries(chute_sim PRIVATE chute::hdf5 CLI11::CLI11 chute_optimise chute_warnings chute_sanitize
+                                          chute_revision)
   if(SKBUILD)  # the wheel's scripts: on PATH after `pip install .`
     install(TARGETS chute_sim RUNTIME DESTINATION ${SKBUILD_SCRIPTS_DIR})
   else()
@@ -124,8 +129,7 @@ if(CHUTE_BUILD_PYTHON)
   find_package(Python REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG REQUIRED)
   pybind11_add_module(_core MODULE python/src/bindings.cpp WITH_SOABI)
-  target_link_libraries(_core PRIVATE chute::hdf5 chute_optimise chute_warnings)
-  add_dependencies(_core chute_revision)
+  target_link_libraries(_core PRIVATE chute::hdf5 chute_optimise chute_warnings chute_revision)
   install(TARGETS _core DESTINATION chute)
   install(FILES scenarios/studies/pudasaini2008.toml DESTINATION chute RENAME studies.toml)  # read by chute.studies
 endif()
@@ -136,7 +140,7 @@ endif()
 if(CHUTE_INSTALL AND NOT SKBUILD)
   include(CMakePackageConfigHelpers)
   install(TARGETS chute EXPORT chuteTargets)
-  install(DIRECTORY cpp/include/chute "${CHUTE_GENERATED_INCLUDE}/chute" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(DIRECTORY cpp/include/chute DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   set(_chute_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/chute)
   install(EXPORT chuteTargets NAMESPACE chute:: DESTINATION ${_chute_cmake_dir})
   configure_package_config_file(cmake/chuteConfig.cmake.in chuteConfig.cmake INSTALL_DESTINATION ${_chute_cmake_dir})
@@ -153,9 +157,9 @@ if(CHUTE_BUILD_TESTS)
   foreach(_src IN LISTS _chute_tests)
     get_filename_component(_name ${_src} NAME_WE)
     add_executable(${_name} ${_src})
-    target_link_libraries(${_name} PRIVATE chute::hdf5 GTest::gtest_main chute_optimise chute_warnings chute_sanitize)
+    target_link_libraries(${_name} PRIVATE chute::hdf5 GTest::gtest_main chute_optimise chute_warnings chute_sanitize
+                                           chute_revision)
     target_compile_definitions(${_name} PRIVATE CHUTE_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-    add_dependencies(${_name} chute_revision)
     gtest_discover_tests(${_name} DISCOVERY_TIMEOUT 60)
   endforeach()
   # the packaging: another project builds against an install and against the source tree; the revision
@@ -180,7 +184,6 @@ if(CHUTE_BUILD_FUZZ)
   target_include_directories(fuzz_scenario SYSTEM PRIVATE ${_toml_includes})
   target_compile_definitions(fuzz_scenario PRIVATE TOML_HEADER_ONLY=1)
   target_link_libraries(fuzz_scenario PRIVATE chute::chute chute_warnings)
-  add_dependencies(fuzz_scenario chute_revision)
   set(_chute_fuzz_flags -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_compile_options(fuzz_scenario PRIVATE ${_chute_fuzz_flags})
   target_link_options(fuzz_scenario PRIVATE ${_chute_fuzz_flags})

@@ -2,7 +2,7 @@
 # GoogleTest hidden from find_package) and runs it. MODE=install: chute configured and installed into
 # WORK/prefix, the consumer finds it with find_package(chute CONFIG REQUIRED); MODE=subdirectory: the
 # consumer takes chute's source tree in with add_subdirectory. Fails on any step's failure, or when the
-# revision the app reports is not the source tree's.
+# app's report is not a complete run.
 #   cmake -DSOURCE_DIR=... -DWORK=... -DMODE=install|subdirectory -DCXX=... -P consumer.cmake
 set(only_eigen -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_DISABLE_FIND_PACKAGE_tomlplusplus=ON
     -DCMAKE_DISABLE_FIND_PACKAGE_HDF5=ON -DCMAKE_DISABLE_FIND_PACKAGE_CLI11=ON -DCMAKE_DISABLE_FIND_PACKAGE_GTest=ON)
@@ -33,11 +33,7 @@ step(${CMAKE_COMMAND} --build "${WORK}/app")
 step("${WORK}/app/app")
 message(STATUS "${step_output}")
 
-execute_process(COMMAND git -C "${SOURCE_DIR}" describe --always --dirty --abbrev=12
-                OUTPUT_VARIABLE revision OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE no_git)
-if(no_git)
-  set(revision "unknown")
-endif()
-if(NOT step_output MATCHES "revision ${revision}\n")
-  message(FATAL_ERROR "the app reports another revision than the source tree's (${revision}):\n${step_output}")
+# chute's own programs link the revision they were built from; another project's records "unknown"
+if(NOT step_output MATCHES "complete 1\nimbalance [^\n]+\nrevision unknown\n")
+  message(FATAL_ERROR "unexpected report of the app:\n${step_output}")
 endif()

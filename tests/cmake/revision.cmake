@@ -1,9 +1,10 @@
-# ctest: cmake/chute_revision.cmake in a scratch git repository: the header names the revision, is not
-# rewritten while the revision stays the same (so nothing recompiles), and follows a new commit and an edit.
+# ctest: cmake/chute_revision.cmake in a scratch git repository: the source it writes names the revision,
+# is not rewritten while the revision stays the same (so nothing recompiles), and follows a new commit and
+# an edit.
 #   cmake -DSOURCE_DIR=... -DWORK=... -P revision.cmake
 file(REMOVE_RECURSE "${WORK}")
 file(MAKE_DIRECTORY "${WORK}/repo")
-set(header "${WORK}/revision.hpp")
+set(header "${WORK}/chute_revision.cpp")
 set(git git -C "${WORK}/repo" -c user.name=chute -c user.email=chute@localhost -c commit.gpgsign=false)
 
 function(run)
@@ -13,13 +14,13 @@ function(run)
   endif()
 endfunction()
 
-function(expect_revision)  # runs the script, then checks the header against `git describe`
+function(expect_revision)  # runs the script, then checks the source against `git describe`
   run(${CMAKE_COMMAND} -DSOURCE_DIR=${WORK}/repo -DOUTPUT=${header} -P ${SOURCE_DIR}/cmake/chute_revision.cmake)
   execute_process(COMMAND ${git} describe --always --dirty --abbrev=12 OUTPUT_VARIABLE want
                   OUTPUT_STRIP_TRAILING_WHITESPACE)
   file(READ "${header}" text)
-  if(NOT text MATCHES "#define CHUTE_GIT_REVISION \"${want}\"")
-    message(FATAL_ERROR "expected revision ${want}, the header says:\n${text}")
+  if(NOT text MATCHES "chute_git_revision\\[\\] = \"${want}\";")
+    message(FATAL_ERROR "expected revision ${want}, the source says:\n${text}")
   endif()
   set(revision "${want}" PARENT_SCOPE)
 endfunction()
@@ -35,7 +36,7 @@ execute_process(COMMAND ${CMAKE_COMMAND} -E sleep 1.1)
 expect_revision()
 file(TIMESTAMP "${header}" again "%s%f")
 if(NOT stamp STREQUAL again)
-  message(FATAL_ERROR "the header was rewritten although the revision stayed ${first}")
+  message(FATAL_ERROR "the source was rewritten although the revision stayed ${first}")
 endif()
 file(WRITE "${WORK}/repo/a.txt" "2\n")
 expect_revision()

@@ -11,9 +11,13 @@
 #include <vector>
 
 #include "chute/diagnostics.hpp"
-#if __has_include("chute/revision.hpp")
-#include "chute/revision.hpp"  // CHUTE_GIT_REVISION, written at build time (cmake/chute_revision.cmake)
-#endif
+
+extern "C" {
+/// The git revision a program was built from: defined by the one object that chute's CMake writes at
+/// build time and links into its programs (cmake/chute_revision.cmake), so that a new revision
+/// recompiles that object alone. A weak reference: without it a program links, and records "unknown".
+[[gnu::weak]] extern const char chute_git_revision[];
+}
 
 namespace chute {
 
@@ -47,7 +51,7 @@ inline std::string utc_now() {
   return std::string(buf, std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm));
 }
 
-/// This build, from the definitions the CMake target chute::chute sets and its generated chute/revision.hpp.
+/// This build, from the definitions the CMake target chute::chute sets and chute_git_revision.
 inline Provenance this_build() {
   Provenance p;
 #ifdef CHUTE_VERSION
@@ -56,9 +60,7 @@ inline Provenance this_build() {
 #ifdef CHUTE_BUILD_TYPE
   p.build_type = CHUTE_BUILD_TYPE;
 #endif
-#ifdef CHUTE_GIT_REVISION
-  p.git_revision = CHUTE_GIT_REVISION;
-#endif
+  if (chute_git_revision != nullptr) p.git_revision = chute_git_revision;
 #if defined(__clang__)
   p.compiler = "clang " __clang_version__;
 #elif defined(__GNUC__)
