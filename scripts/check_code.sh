@@ -11,6 +11,8 @@ cd "$(dirname "$0")/.."
 fuzz_seconds="${CHUTE_FUZZ_SECONDS:-60}"
 jobs="$(nproc)"
 start=$SECONDS
+# through ccache where it is installed (the test set-up): unchanged sources are not compiled again
+if command -v ccache >/dev/null; then export CMAKE_CXX_COMPILER_LAUNCHER=ccache; fi
 
 # Every sanitizer report is fatal and names its stack; leaks are reported at exit.
 export ASAN_OPTIONS="abort_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1"
@@ -20,7 +22,8 @@ echo "== sanitizer and -Werror build (build/asan)"
 cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
   -DCHUTE_NATIVE=OFF -DCHUTE_SANITIZE=ON -DCHUTE_WERROR=ON -DCHUTE_BUILD_PYTHON=OFF >/dev/null
 cmake --build build/asan -j "$jobs"
-ctest --test-dir build/asan --output-on-failure -j "$jobs"
+# the packaging tests (cmake.*) build a consumer without sanitizers: run once, by scripts/test.sh
+ctest --test-dir build/asan --output-on-failure -j "$jobs" -E "^cmake\\."
 
 echo "== fuzzing the scenario parser (build/fuzz, ${fuzz_seconds} s)"
 cmake -S . -B build/fuzz -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo \

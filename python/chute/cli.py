@@ -13,7 +13,7 @@
     chute sweep --plan SWEEP.toml -o SWEEP.nc, chute sweep ... --write-plan SWEEP.toml   sweep files (job arrays)
     chute gather SWEEP.toml DIR -o SWEEP.nc       the members chute_sim sweep --member K -o DIR ran
     chute calibrate OBS.csv --scenario S.toml --fit KEY=LOW:HIGH [--fit ...] [--time T] [--plot FIG]
-    chute bench [--tiny] [--repeat N] [--markdown FILE] [--figure PNG]   speed, memory, numpy and PyClaw
+    chute bench [--tiny] [--repeat N] [--markdown FILE] [--figure PNG]   from a checkout: benchmarks/bench.py
 
 -o/--output names what a command writes: a file (run, plot, animate: required), or a folder (study,
 paper: by default one named after the command, ./study and ./paper).
@@ -181,9 +181,20 @@ def _keys(args) -> int:
 
 
 def _bench(args) -> int:
-    from . import bench
+    """The benchmark report of docs/benchmarks.md, a developer tool that stays in the checkout
+    (benchmarks/bench.py): found from the working directory up, run with this interpreter."""
+    here = os.path.abspath(os.getcwd())
+    while True:
+        tool = os.path.join(here, "benchmarks", "bench.py")
+        if os.path.isfile(tool):
+            import subprocess
 
-    return bench.main(args)
+            return subprocess.run([sys.executable, tool, *args.options]).returncode
+        if os.path.dirname(here) == here:
+            print("chute: bench runs benchmarks/bench.py of a chute checkout: run it inside one (a scenario's "
+                  "speed on this machine: chute_sim bench SCENARIO)", file=sys.stderr)
+            return 2
+        here = os.path.dirname(here)
 
 
 def _file_name(variant: str) -> str:
@@ -308,11 +319,11 @@ def parser() -> argparse.ArgumentParser:
     calibration.add_arguments(c)
     c.set_defaults(func=calibration.command)
 
-    from .bench import add_arguments
-
-    b = sub.add_parser("bench", help="throughput and memory against N, Python overhead, the numpy reference and "
-                                     "PyClaw (docs/benchmarks.md)")
-    add_arguments(b)
+    # every option goes to benchmarks/bench.py as it is (prefix "+": none of them is parsed here)
+    b = sub.add_parser("bench", prefix_chars="+", add_help=False,
+                       help="from a checkout: throughput and memory against N, Python overhead, the numpy reference "
+                            "and PyClaw (benchmarks/bench.py, docs/benchmarks.md; its options: chute bench --help)")
+    b.add_argument("options", nargs=argparse.REMAINDER)
     b.set_defaults(func=_bench)
     return p
 

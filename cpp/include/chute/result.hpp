@@ -8,6 +8,13 @@
 
 #include "chute/diagnostics.hpp"
 
+extern "C" {
+/// The git revision a program was built from: defined by the one object that chute's CMake writes at
+/// build time and links into its programs (cmake/chute_revision.cmake), so that a new revision
+/// recompiles that object alone. A weak reference: without it a program links, and records "unknown".
+[[gnu::weak]] extern const char chute_git_revision[];
+}
+
 namespace chute {
 
 /// One row per series sample (see Output::series_interval). The diagnostics are defined, with units,

@@ -31,9 +31,7 @@ inline Provenance this_build() {
 #ifdef CHUTE_BUILD_TYPE
   p.build_type = CHUTE_BUILD_TYPE;
 #endif
-#ifdef CHUTE_GIT_REVISION
-  p.git_revision = CHUTE_GIT_REVISION;
-#endif
+  if (chute_git_revision != nullptr) p.git_revision = chute_git_revision;  // result.hpp: taken at build time
 #if defined(__clang__)
   p.compiler = "clang " __clang_version__;
 #elif defined(__GNUC__)
