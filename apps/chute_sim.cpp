@@ -38,8 +38,8 @@ int check(const std::string& path, const std::vector<std::string>& overrides, bo
   if (print)
     std::cout << chute::to_toml(s);
   else
-    std::cout << path << ": ok (" << s.numerics.cells << " cells, " << s.numerics.limiter << ", t_end = " << s.output.t_end
-              << " s)\n";
+    std::cout << path << ": ok (" << s.numerics.cells << " cells, " << s.numerics.limiter
+              << ", t_end = " << s.output.t_end << " s)\n";
   return 0;
 }
 
@@ -71,11 +71,14 @@ int bench(const std::string& path, const std::vector<std::string>& overrides, in
   const double median = seconds[seconds.size() / 2], cpu_median = cpu[cpu.size() / 2];
   const double cell_steps = double(steps) * s.numerics.cells;
   std::printf("scenario      %s\nlimiter       %s\ncells         %d\nsteps         %lld\ncell-steps    %.3e\n",
-              path.empty() ? "<defaults>" : path.c_str(), s.numerics.limiter.c_str(), s.numerics.cells, steps, cell_steps);
-  std::printf("wall time     median %.3f s of %d runs (min %.3f, max %.3f)\nthroughput    %.1f M cell-steps/s (median)\n",
-              median, repeat, seconds.front(), seconds.back(), cell_steps / median / 1e6);
-  std::printf("cpu time      median %.3f s of %d runs (min %.3f, max %.3f)\ncpu rate      %.1f M cell-steps per CPU second\n",
-              cpu_median, repeat, cpu.front(), cpu.back(), cell_steps / cpu_median / 1e6);
+              path.empty() ? "<defaults>" : path.c_str(), s.numerics.limiter.c_str(), s.numerics.cells, steps,
+              cell_steps);
+  std::printf(
+      "wall time     median %.3f s of %d runs (min %.3f, max %.3f)\nthroughput    %.1f M cell-steps/s (median)\n",
+      median, repeat, seconds.front(), seconds.back(), cell_steps / median / 1e6);
+  std::printf(
+      "cpu time      median %.3f s of %d runs (min %.3f, max %.3f)\ncpu rate      %.1f M cell-steps per CPU second\n",
+      cpu_median, repeat, cpu.front(), cpu.back(), cell_steps / cpu_median / 1e6);
   return 0;
 }
 
@@ -110,9 +113,8 @@ int sweep(const std::string& path, long long member, bool count, const std::stri
   o.output = member_file(dir, k, plan.members.size());
   for (const auto& given : plan.overrides(k)) o.overrides.push_back(given.item);
   o.quiet = quiet;
-  const chute::CommandEnd end = chute::run_command(o, "chute_sim", [](const std::string& text) {
-    std::fputs(text.c_str(), stderr);
-  });
+  const chute::CommandEnd end =
+      chute::run_command(o, "chute_sim", [](const std::string& text) { std::fputs(text.c_str(), stderr); });
   if (end.signal != 0) chute::end_by_signal(end.signal);
   return end.status;
 }
@@ -184,9 +186,8 @@ int main(int argc, char** argv) {
   }
   try {
     if (*run_cmd) {  // io/run_command.hpp, as `chute run`
-      const chute::CommandEnd end = chute::run_command(ro, "chute_sim", [](const std::string& text) {
-        std::fputs(text.c_str(), stderr);
-      });
+      const chute::CommandEnd end =
+          chute::run_command(ro, "chute_sim", [](const std::string& text) { std::fputs(text.c_str(), stderr); });
       if (end.signal != 0) chute::end_by_signal(end.signal);  // the conventional status: ended by the signal
       return end.status;
     }

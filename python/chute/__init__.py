@@ -15,11 +15,11 @@ the NOC central scheme (Pudasaini & Kroener 2008, Phys. Rev. E 78, 041308)::
 from . import plot
 from ._core import OutputError, ScenarioError, earth_pressure_coefficients, limiter_names, scenario_keys
 from ._core import version as __version__
+from .calibration import calibrate
+from .ensembles import design, ensemble, run_batch, sweep
 from .results import Result, Series, load
 from .run import resume, run
 from .scenario import KeyInfo, Scenario, keys
-from .calibration import calibrate
-from .ensembles import design, ensemble, run_batch, sweep
 
 __all__ = [
     "Scenario", "Result", "Series", "run", "resume", "load", "plot", "ScenarioError", "OutputError", "KeyInfo",

@@ -293,7 +293,7 @@ def _standard_errors(fit, obs: Observations, model: _Model, best, keys) -> tuple
     parameters are not identifiable (a singular J^T J) or there are no more observations than parameters."""
     J, r = fit.jac, fit.fun
     m, n = J.shape
-    nan = {k: math.nan for k in keys}
+    nan = dict.fromkeys(keys, math.nan)
     if m <= n:
         return nan, np.full((n, n), np.nan)
     try:

@@ -517,7 +517,7 @@ def ensemble(base: Scenario | str | os.PathLike, distributions: Mapping[str, Any
     ``NAME_exceedance`` (the share of members above each level, :func:`exceedance`) on the dimension
     ``NAME_level`` (the members' sorted finite values); :func:`chute.plot.exceedance` draws them."""
     ds = sweep(base, design(distributions, kind, n, seed), **options)
-    for name, (units, meaning) in DIAGNOSTICS.items():
+    for name, (units, _) in DIAGNOSTICS.items():
         if np.isfinite(ds[name].values).any():
             levels, p = exceedance(ds[name].values)
             ds = ds.assign_coords({f"{name}_level": (f"{name}_level", levels, {"units": units})})

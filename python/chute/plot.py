@@ -863,7 +863,8 @@ def exceedance(dataset, names: Sequence[str] = ("h_wall", "impact_velocity", "su
     varied keys)."""
     from matplotlib.figure import Figure
 
-    from .ensembles import DIAGNOSTICS, exceedance as curve
+    from .ensembles import DIAGNOSTICS
+    from .ensembles import exceedance as curve
 
     unknown = [n for n in names if n not in DIAGNOSTICS]
     if unknown or not names:

@@ -297,17 +297,22 @@ PYBIND11_MODULE(_core, m) {
       py::arg("text"), py::arg("source") = "<scenario>", py::arg("overrides") = Overrides{},
       "Validate TOML text with (`key=value`, who) overrides (who: \"--set\", \"with_values\", named in\n"
       "messages); return the normalized TOML with every value.");
-  m.def("scenario_keys", [] { return chute::scenario_keys(); }, "All scenario keys, dotted, in file order.");
+  m.def(
+      "scenario_keys", [] { return chute::scenario_keys(); }, "All scenario keys, dotted, in file order.");
   const auto key_tuple = [](const chute::KeyInfo& k) {
     return std::make_tuple(k.key, k.default_value, k.allowed, k.unit, k.meaning);
   };
-  m.def("keys", [=] {
-    std::vector<std::tuple<std::string, std::string, std::string, std::string, std::string>> out;
-    for (const auto& k : chute::key_infos()) out.push_back(key_tuple(k));
-    return out;
-  }, "Every scenario key as (key, default TOML text, allowed, unit, meaning), in file order.");
-  m.def("describe_key", [=](const std::string& key) { return key_tuple(chute::describe_key(key)); }, py::arg("key"),
-        "One key as keys() gives it; ScenarioError naming the closest key for an unknown one.");
+  m.def(
+      "keys",
+      [=] {
+        std::vector<std::tuple<std::string, std::string, std::string, std::string, std::string>> out;
+        for (const auto& k : chute::key_infos()) out.push_back(key_tuple(k));
+        return out;
+      },
+      "Every scenario key as (key, default TOML text, allowed, unit, meaning), in file order.");
+  m.def(
+      "describe_key", [=](const std::string& key) { return key_tuple(chute::describe_key(key)); }, py::arg("key"),
+      "One key as keys() gives it; ScenarioError naming the closest key for an unknown one.");
   m.def(
       "read_sweep",
       [](const std::string& path) {
@@ -321,10 +326,12 @@ PYBIND11_MODULE(_core, m) {
       "A sweep file (chute/io/sweep_toml.hpp): scenario (path), kind, seed (or None), keys, members (each "
       "member's values as TOML text), shape.");
   m.def("key_table", &chute::key_table_markdown, "The keys as a Markdown table (README.md, chute_sim keys).");
-  m.def("key_text", [](const std::string& key) { return chute::key_text(chute::describe_key(key)); }, py::arg("key"),
-        "One key for a terminal, as chute_sim keys KEY prints it.");
   m.def(
-      "snapshot_times", [](const std::string& text) { return chute::snapshot_times(chute::parse_scenario(text).output); },
+      "key_text", [](const std::string& key) { return chute::key_text(chute::describe_key(key)); }, py::arg("key"),
+      "One key for a terminal, as chute_sim keys KEY prints it.");
+  m.def(
+      "snapshot_times",
+      [](const std::string& text) { return chute::snapshot_times(chute::parse_scenario(text).output); },
       py::arg("text"), "s, the snapshot times a run of the scenario records (output.times, .every, t_end).");
   m.def("progress_text", &chute::progress_text, py::arg("t"), py::arg("t_end"), py::arg("steps"), py::arg("elapsed"),
         py::arg("t_start") = 0.0, "The progress line of a run, as chute_sim prints it (with the time left).");
@@ -333,32 +340,48 @@ PYBIND11_MODULE(_core, m) {
   m.def(
       "depth_scale", [](const std::string& text) { return chute::depth_scale(chute::parse_scenario(text)); },
       py::arg("text"), "The scenario's depth scale H (m): every depth threshold is a fraction of it.");
-  m.def("limiter_names", [] {
-    const auto names = chute::limiter_names();
-    return std::vector<std::string>(names.begin(), names.end());
-  }, "Names accepted by numerics.limiter.");
-  m.def("series_columns", [] {
-    std::vector<std::tuple<std::string, std::string, std::string, std::string, std::string, std::string>> out;
-    for (const auto& c : chute::series_quantities)
-      out.emplace_back(c.name, c.units, c.long_name, c.meaning, c.former ? c.former : "", chute::sampling_text(c.sampling));
-    return out;
-  }, "The series variables as (name, units, long_name, meaning, former name or '', how sampled), in file order.");
-  m.def("event_attributes", [] {
-    std::vector<std::tuple<std::string, std::string, std::string, std::string>> out;
-    for (const auto& e : chute::event_quantities) out.emplace_back(e.name, e.units, e.long_name, e.meaning);
-    return out;
-  }, "The events (scalar root attributes) as (name, units, long_name, meaning), in file order.");
-  m.def("paper_panels", [] {
-    return std::make_tuple(chute::paper_panels::second, chute::paper_panels::step, chute::paper_panels::count);
-  }, "The paper's panels: (s, the time of panel 2; s between panels; panels in its Figs. 3 and 9).");
+  m.def(
+      "limiter_names",
+      [] {
+        const auto names = chute::limiter_names();
+        return std::vector<std::string>(names.begin(), names.end());
+      },
+      "Names accepted by numerics.limiter.");
+  m.def(
+      "series_columns",
+      [] {
+        std::vector<std::tuple<std::string, std::string, std::string, std::string, std::string, std::string>> out;
+        for (const auto& c : chute::series_quantities)
+          out.emplace_back(c.name, c.units, c.long_name, c.meaning, c.former ? c.former : "",
+                           chute::sampling_text(c.sampling));
+        return out;
+      },
+      "The series variables as (name, units, long_name, meaning, former name or '', how sampled), in file order.");
+  m.def(
+      "event_attributes",
+      [] {
+        std::vector<std::tuple<std::string, std::string, std::string, std::string>> out;
+        for (const auto& e : chute::event_quantities) out.emplace_back(e.name, e.units, e.long_name, e.meaning);
+        return out;
+      },
+      "The events (scalar root attributes) as (name, units, long_name, meaning), in file order.");
+  m.def(
+      "paper_panels",
+      [] {
+        return std::make_tuple(chute::paper_panels::second, chute::paper_panels::step, chute::paper_panels::count);
+      },
+      "The paper's panels: (s, the time of panel 2; s between panels; panels in its Figs. 3 and 9).");
   m.def("paper_panel_time", &chute::paper_panel_time, py::arg("k"), "s, the time of the paper's panel k.");
-  m.def("output_variables", [] {
-    std::vector<std::tuple<std::string, std::string, std::string, std::string, std::string, std::string>> out;
-    for (const auto& v : chute::variables)
-      out.emplace_back(v.name, v.placement == chute::Placement::snapshots ? "snapshots" : "materials", v.dims, v.units,
-                       v.long_name, v.meaning);
-    return out;
-  }, "The datasets besides the series as (name, 'snapshots' or 'materials', dims, units, long_name, meaning).");
+  m.def(
+      "output_variables",
+      [] {
+        std::vector<std::tuple<std::string, std::string, std::string, std::string, std::string, std::string>> out;
+        for (const auto& v : chute::variables)
+          out.emplace_back(v.name, v.placement == chute::Placement::snapshots ? "snapshots" : "materials", v.dims,
+                           v.units, v.long_name, v.meaning);
+        return out;
+      },
+      "The datasets besides the series as (name, 'snapshots' or 'materials', dims, units, long_name, meaning).");
   m.def(
       "earth_pressure_coefficients",
       [](double phi, double delta) {
@@ -377,12 +400,14 @@ PYBIND11_MODULE(_core, m) {
         py::array_t<double> h(n), m(n);
         const double* e = edges.data();
         for (py::ssize_t j = 0; j < n; ++j)
-          h.mutable_data()[j] = d.cell_average_h(e[j], e[j + 1], t), m.mutable_data()[j] = d.cell_average_m(e[j], e[j + 1], t);
+          h.mutable_data()[j] = d.cell_average_h(e[j], e[j + 1], t),
+          m.mutable_data()[j] = d.cell_average_m(e[j], e[j + 1], t);
         return py::make_tuple(h, m);
       },
       py::arg("h_left"), py::arg("h_right"), py::arg("beta"), py::arg("x0"), py::arg("edges"), py::arg("t"),
       "Exact cell averages (h, h u) over [edges[j], edges[j+1]] at time t of the dam break h_left | h_right\n"
-      "at rest at x0 (Stoker, wet; Ritter, h_right = 0), beta = K g cos(zeta). ValueError unless h_left > h_right >= 0.");
+      "at rest at x0 (Stoker, wet; Ritter, h_right = 0), beta = K g cos(zeta). ValueError unless h_left > h_right >= "
+      "0.");
   m.def("run_batch", &run_batch, py::arg("items"), py::arg("threads"), py::arg("done"), py::arg("snapshots") = true,
         "Runs many scenarios (text, source, overrides) on threads with the GIL released; done(k, result dict) "
         "as each finishes.");
@@ -397,16 +422,17 @@ PYBIND11_MODULE(_core, m) {
         "Continue the run of a checkpoint file (or of an interrupted run's output); return the result dict.");
   m.def(
       "run_command",
-      [](const std::string& scenario, const std::string& output, const std::string& restart, const std::string& checkpoint,
-         const std::vector<std::string>& overrides, bool quiet) {
+      [](const std::string& scenario, const std::string& output, const std::string& restart,
+         const std::string& checkpoint, const std::vector<std::string>& overrides, bool quiet) {
         return run_command({scenario, output, restart, checkpoint, overrides, quiet});
       },
       py::arg("scenario"), py::arg("output"), py::arg("restart") = "", py::arg("checkpoint") = "",
       py::arg("overrides") = std::vector<std::string>{}, py::arg("quiet") = false,
       "`chute run`, as chute_sim run: the stop signals, the progress line and the messages (on sys.stderr).\n"
       "Return (exit status, signal to end the process by, or 0); UsageError and ScenarioError: status 2.");
-  m.def("files_read", [] { return chute::h5detail::files_read().load(); },
-        "How many result files this process has begun to read (for tests: a checkpoint is read once).");
+  m.def(
+      "files_read", [] { return chute::h5detail::files_read().load(); },
+      "How many result files this process has begun to read (for tests: a checkpoint is read once).");
   m.def(
       "save",
       [](const std::filesystem::path& path, const py::dict& result) {

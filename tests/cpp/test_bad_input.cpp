@@ -94,7 +94,9 @@ Bounds parse_allowed(const std::string& allowed, const std::string& leaf) {
   std::vector<std::string> w;
   std::istringstream words(allowed);
   for (std::string word; words >> word;) w.push_back(word);
-  const auto is_op = [](const std::string& op, char c) { return op == std::string(1, c) || op == std::string(1, c) + "="; };
+  const auto is_op = [](const std::string& op, char c) {
+    return op == std::string(1, c) || op == std::string(1, c) + "=";
+  };
   Bounds b;
   if (w.size() == 5 && w[2] == leaf && is_op(w[1], '<') && is_op(w[3], '<')) {
     b.lo = std::stod(w[0]), b.lo_closed = w[1] == "<=", b.hi_closed = w[3] == "<=", b.hi = std::stod(w[4]);
@@ -150,8 +152,9 @@ TEST(EveryKey, HasAKnownType) {
 TEST(EveryKey, WrongTypeSaysWhatIsAllowed) {
   for (const auto& key : scenario_keys()) {
     const bool is_bool = type_of(key) == toml::node_type::boolean;
-    for (const auto& [value, got] : {std::pair{std::string(is_bool ? "1" : "true"), is_bool ? "integer 1" : "boolean true"},
-                                     std::pair{std::string("{ a = 1 }"), "table {...}"}}) {
+    for (const auto& [value, got] :
+         {std::pair{std::string(is_bool ? "1" : "true"), is_bool ? "integer 1" : "boolean true"},
+          std::pair{std::string("{ a = 1 }"), "table {...}"}}) {
       for (const std::string& message : {file_error(key, value), set_error(key, value)}) {
         EXPECT_TRUE(starts_with(message, "s.toml: " + key + " must be ") ||
                     starts_with(message, "--set " + key + ": " + key + " must be "))
@@ -249,7 +252,8 @@ TEST(EveryKey, KeyInTheWrongTableSuggestsOneWithItsName) {
     EXPECT_EQ(message.substr(0, start.size()), start) << message;
     EXPECT_EQ(message.substr(message.size() - end.size()), end) << message;
     const std::string table = message.substr(start.size(), message.size() - start.size() - end.size());
-    EXPECT_TRUE(!table.empty() && table.find_first_not_of("abcdefghijklmnopqrstuvwxyz_") == std::string::npos) << message;
+    EXPECT_TRUE(!table.empty() && table.find_first_not_of("abcdefghijklmnopqrstuvwxyz_") == std::string::npos)
+        << message;
   }
 }
 
@@ -300,7 +304,8 @@ TEST(BadInput, RelationsNameTheKeyAndWhatIsAllowed) {
 // Scenarios that parsed and then ran nothing (an empty channel, a gate that never delivers) or overflowed
 // during the run: refused before it, naming the key.
 TEST(BadInput, ScenariosThatWouldRunNothingOrOverflowAreRefused) {
-  const std::string cells = " (cells are channel.length / numerics.cells = 0.001 m wide, centres at 0.0005, 0.0015, ... m)";
+  const std::string cells =
+      " (cells are channel.length / numerics.cells = 0.001 m wide, centres at 0.0005, 0.0015, ... m)";
   const std::string overflow = " overflow: allowed values for which it is finite";
   const std::vector<std::pair<std::string, std::string>> cases{
       {"[inflow]\nmodel = \"flux\"\nvelocity = 0",
@@ -319,14 +324,17 @@ TEST(BadInput, ScenariosThatWouldRunNothingOrOverflowAreRefused) {
        "s.toml: initial.position = 0 leaves no cell centre on the side x < position of initial.depth_left" + cells +
            ": allowed a position with at least one cell on the wet side"},
       {"[inflow]\nmaterials = [{name = \"a\\u0000b\", volume = 7.5}, {name = \"a\\u0000c\", volume = 7.5}]",
-       "s.toml: inflow.materials[0].name = \"a\\u0000b\" holds a control character: allowed names of printable characters"},
+       "s.toml: inflow.materials[0].name = \"a\\u0000b\" holds a control character: allowed names of printable "
+       "characters"},
       {"[inflow]\nmaterials = [{name = \"a\\tb\", volume = 15}]",
        "s.toml: inflow.materials[0].name = \"a\\tb\" holds a control character: allowed names of printable characters"},
       {"[channel]\nwidth = 5e-324", "s.toml: channel.width = 5e-324 makes the inflow volume per unit width" + overflow},
-      {"[physics]\ngravity = 1e308", "s.toml: physics.gravity = 1e+308 makes beta = K g cos(zeta) or g sin(zeta)" + overflow},
+      {"[physics]\ngravity = 1e308",
+       "s.toml: physics.gravity = 1e+308 makes beta = K g cos(zeta) or g sin(zeta)" + overflow},
       {"[physics]\nearth_pressure = 1e308",
        "s.toml: physics.earth_pressure = 1e+308 makes beta = K g cos(zeta) or g sin(zeta)" + overflow},
-      {"[inflow]\ndepth = 1e200", "s.toml: inflow.depth = 1e+200 makes the pressure beta h^2 / 2 or the wave speed" + overflow},
+      {"[inflow]\ndepth = 1e200",
+       "s.toml: inflow.depth = 1e+200 makes the pressure beta h^2 / 2 or the wave speed" + overflow},
       {"[inflow]\nvelocity = 1e200", "s.toml: inflow.velocity = 1e+200 makes the momentum flux h u^2" + overflow},
       {"[inflow]\nhydrograph = [[0, 0.06, 0.3], [1, 0.06, 1e300]]",
        "s.toml: inflow.hydrograph[1] velocity = 1e+300 makes the momentum flux h u^2" + overflow},

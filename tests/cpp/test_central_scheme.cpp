@@ -120,8 +120,8 @@ TEST(DamBreakConvergence, RitterDryBedEveryLimiter) {
 // and m vanishes, the half-step depth stays uniform, and K flips between active (at each step of u,
 // du/dx = 20/s) and passive (on the plateaus). One step with the switch must give the same
 // momentum as the same step with K_act or K_pass everywhere. The plain sign rule switches K at each
-// step of u (the monotone rule needs a rise over three cells, which a staircase never has). A depth ramp further downstream makes
-// K matter there, so the comparison is not vacuous.
+// step of u (the monotone rule needs a rise over three cells, which a staircase never has). A depth ramp further
+// downstream makes K matter there, so the comparison is not vacuous.
 TEST(KSwitch, NoForceBetweenCellsOfEqualDepth) {
   const auto k = savage_hutter_k(radians(33.0), radians(22.0));
   ASSERT_NE(k.active, k.passive);
@@ -180,8 +180,8 @@ TEST(KSwitch, NoForceBetweenCellsOfEqualDepth) {
       EXPECT_NE(a.m[i], w0.m[i]) << "cell " << j;
     }
   }
-  std::printf("[ K switch ] %d cells compared, %d bitwise equal; |m(K_act) - m(K_pass)| on the ramp: %.3e\n",
-              compared, bitwise, differs_elsewhere);
+  std::printf("[ K switch ] %d cells compared, %d bitwise equal; |m(K_act) - m(K_pass)| on the ramp: %.3e\n", compared,
+              bitwise, differs_elsewhere);
   EXPECT_GE(compared, 35);
   EXPECT_GT(differs_elsewhere, 1e-5);  // where the depth varies, K does change the result
 }
@@ -189,9 +189,9 @@ TEST(KSwitch, NoForceBetweenCellsOfEqualDepth) {
 namespace {
 
 struct BoreRun {
-  double heap = 0.0;       // mean depth of the 20 cells next to the wall
-  double shock = 0.0;      // where h crosses (h1 + h2)/2, linearly interpolated
-  double width = 0.0;      // distance over which h rises from 5 % to 95 % of the jump
+  double heap = 0.0;   // mean depth of the 20 cells next to the wall
+  double shock = 0.0;  // where h crosses (h1 + h2)/2, linearly interpolated
+  double width = 0.0;  // distance over which h rises from 5 % to 95 % of the jump
   double dx = 0.0;
   double exact_heap = 0.0, exact_shock = 0.0;  // exact::ReflectedBore at t
 };
@@ -231,8 +231,9 @@ BoreRun reflected_bore(EarthPressure model) {
 
 void check_bore(const char* name, const BoreRun& b) {
   const double h2 = b.exact_heap, xs = b.exact_shock;
-  std::printf("[ bore %-11s] heap %.6f (exact %.6f, %+.2e rel), shock at %.4f (exact %.4f, %+.2f cells), width %.2f cells\n",
-              name, b.heap, h2, b.heap / h2 - 1.0, b.shock, xs, (b.shock - xs) / b.dx, b.width / b.dx);
+  std::printf(
+      "[ bore %-11s] heap %.6f (exact %.6f, %+.2e rel), shock at %.4f (exact %.4f, %+.2f cells), width %.2f cells\n",
+      name, b.heap, h2, b.heap / h2 - 1.0, b.shock, xs, (b.shock - xs) / b.dx, b.width / b.dx);
   EXPECT_LT(rel(b.heap, h2), 0.02) << name;
   EXPECT_GT(b.width, 0.0) << name;
   EXPECT_LE(std::abs(b.shock - xs), 3.0 * b.dx + b.width) << name;
@@ -246,7 +247,9 @@ TEST(ReflectedBore, SavageHutterHeapAndShockPosition) {
   check_bore("savage-hutter", reflected_bore(EarthPressure::savage_hutter));
 }
 
-TEST(ReflectedBore, HydrostaticHeapAndShockPosition) { check_bore("hydrostatic", reflected_bore(EarthPressure::hydrostatic)); }
+TEST(ReflectedBore, HydrostaticHeapAndShockPosition) {
+  check_bore("hydrostatic", reflected_bore(EarthPressure::hydrostatic));
+}
 
 // A wedge at rest against the downstream wall on a 30 deg bed (phi 33, delta 22): with dh/dx = 0.15
 // the bed-parallel balance |tan(zeta) - K_pass dh/dx| = 0.119 <= tan(delta) = 0.404, so static friction
@@ -335,7 +338,7 @@ TEST(StoppingLayer, MiddleDeceleratesAndStopsExactly) {
   ASSERT_GT(t_first_zero, 0.0) << "never stopped";
   std::printf("[ stopping ] analytic stop %.6f s, numerical %.6f s (dt %.2e), u(0.6) = %.9f (exact %.9f)\n", t_stop,
               t_first_zero, dt_at_stop, r.u(2, lo), layer.velocity(0.6));
-  EXPECT_GE(t_first_zero, t_stop - 1e-12);  // not before the analytic stop ...
+  EXPECT_GE(t_first_zero, t_stop - 1e-12);       // not before the analytic stop ...
   EXPECT_LE(t_first_zero, t_stop + dt_at_stop);  // ... and within the step that crosses it
 }
 

@@ -31,7 +31,8 @@ Eigen::ArrayXd hump(int n, const std::string& limiter) {
   Eigen::ArrayXd h(n), u = Eigen::ArrayXd::Zero(n);
   const double dx = 1.0 / n;
   for (int j = 0; j < n; ++j)  // exact cell averages
-    h[j] = 1.0 + 0.2 * 0.05 * std::sqrt(M_PI) * (std::erf((j + 1) * dx / 0.1 - 5.0) - std::erf(j * dx / 0.1 - 5.0)) / dx;
+    h[j] =
+        1.0 + 0.2 * 0.05 * std::sqrt(M_PI) * (std::erf((j + 1) * dx / 0.1 - 5.0) - std::erf(j * dx / 0.1 - 5.0)) / dx;
   chute::Simulation sim(s, chute::initial_state(s, h, u));
   const chute::Result r = chute::simulate(sim, [](double, long long) { return true; });
   return r.h.row(r.h.rows() - 1).transpose();
@@ -160,7 +161,8 @@ TEST_P(ExactConvergence, SimpleWaveOnAnInclinedBedWithFriction) {
   } else {
     // minmod's L1 order climbs towards 2 (1.62 ... 1.8x); superbee's is erratic on coarse grids
     // (1.29 on 200 -> 400: it squares the crest off) and about 2 once the crest spans enough cells
-    for (std::size_t k = 1; k <= last; ++k) EXPECT_GT(p[k], limiter == "minmod" ? 1.7 : 1.2) << limiter << " refinement " << k;
+    for (std::size_t k = 1; k <= last; ++k)
+      EXPECT_GT(p[k], limiter == "minmod" ? 1.7 : 1.2) << limiter << " refinement " << k;
     EXPECT_GT(p[last], 1.8) << limiter;
     EXPECT_GT(pm[last], 1.8) << limiter;
   }
@@ -182,7 +184,8 @@ TEST_P(ExactConvergence, SimpleWaveOnAnInclinedBedWithFriction) {
 TEST_P(ExactConvergence, ParabolicCapWithDryEdges) {
   const std::string limiter = GetParam();
   const chute::exact::ParabolicCap cap{0.05, 0.25, 0.4, 1.5, beta_inclined(), accel_inclined()};
-  const double theta = std::acosh(std::sqrt(1.5)), t = cap.L0 / (2 * cap.c0()) * (theta + std::sinh(theta) * std::cosh(theta));
+  const double theta = std::acosh(std::sqrt(1.5)),
+               t = cap.L0 / (2 * cap.c0()) * (theta + std::sinh(theta) * std::cosh(theta));
   ASSERT_NEAR(cap.half_length(t), 1.5 * cap.L0, 1e-12);
   ASSERT_GT(cap.min_velocity(t), 1.0);  // every particle moves downslope: the solution holds
   const double lo = cap.centre(t) - 0.75 * cap.half_length(t), hi = cap.centre(t) + 0.75 * cap.half_length(t);
@@ -203,7 +206,8 @@ TEST_P(ExactConvergence, ParabolicCapWithDryEdges) {
 TEST_P(ExactConvergence, ParabolicCapSpreadingInPlace) {
   const std::string limiter = GetParam();
   const chute::exact::ParabolicCap cap{0.05, 0.25, 0.8, 0.0, k_fixed * g, 0.0};
-  const double theta = std::acosh(std::sqrt(1.5)), t = cap.L0 / (2 * cap.c0()) * (theta + std::sinh(theta) * std::cosh(theta));
+  const double theta = std::acosh(std::sqrt(1.5)),
+               t = cap.L0 / (2 * cap.c0()) * (theta + std::sinh(theta) * std::cosh(theta));
   const double lo = cap.centre(t) - 0.75 * cap.half_length(t), hi = cap.centre(t) + 0.75 * cap.half_length(t);
   std::vector<double> l1, l1w;
   for (int n : {100, 200, 400, 800, 1600}) {

@@ -58,9 +58,9 @@ TEST(Diagnose, StepProfileHasTheJumpAtTheFastestCell) {
   const State w = step_profile();
   const Diagnostics d = diagnose(w, gauge);
   EXPECT_DOUBLE_EQ(d.u_max, 4.1);
-  EXPECT_DOUBLE_EQ(d.x_u_max, 1.15);        // centre of cell 11
+  EXPECT_DOUBLE_EQ(d.x_u_max, 1.15);  // centre of cell 11
   EXPECT_DOUBLE_EQ(d.shock, 1.15);
-  EXPECT_DOUBLE_EQ(d.x_steepest_rise, 1.2);     // interface between cells 11 and 12
+  EXPECT_DOUBLE_EQ(d.x_steepest_rise, 1.2);  // interface between cells 11 and 12
   EXPECT_DOUBLE_EQ(d.support, 2.0 - 1.15);
   EXPECT_DOUBLE_EQ(d.front, 2.0);
   EXPECT_DOUBLE_EQ(d.h_wall, 0.24);
@@ -79,8 +79,8 @@ TEST(Diagnose, DiffuseJumpSteepestRiseInsideTheTransition) {
   // fastest at cell 9; the jump rises over cells 10..12 while slowing down; heap from cell 13 on
   std::vector<double> h(20, 0.1), u(20, 0.0);
   for (int j = 0; j < 10; ++j) h[j] = 0.005, u[j] = 3.0 + 0.1 * j;
-  h[10] = 0.01, u[10] = 3.0;   // deeper but still supercritical
-  h[11] = 0.04, u[11] = 1.0;   // Froude 1 / sqrt(30 * 0.04) = 0.91: subcritical
+  h[10] = 0.01, u[10] = 3.0;  // deeper but still supercritical
+  h[11] = 0.04, u[11] = 1.0;  // Froude 1 / sqrt(30 * 0.04) = 0.91: subcritical
   h[12] = 0.09, u[12] = 0.2;
   const Diagnostics d = diagnose(profile(h, u), gauge);
   EXPECT_DOUBLE_EQ(d.shock, 0.95);
@@ -232,7 +232,7 @@ TEST(DiagnosticsRun, ReflectedBoreMovesAtTheExactSpeed) {
   const Series& sr = r.series;
   EXPECT_TRUE(std::isnan(sr.shock.front()));  // t = 0: a uniform stream
   EXPECT_EQ(r.events.impact_time, 0.0);       // the block already touches the wall
-  double behind = 0.0, off = 0.0;  // cells: shock upstream of the exact jump; |x_steepest_rise - exact|
+  double behind = 0.0, off = 0.0;             // cells: shock upstream of the exact jump; |x_steepest_rise - exact|
   for (std::size_t k = 0; k < sr.size(); ++k) {
     if (sr.time[k] < 0.05) continue;
     const double exact_shock = length + bore.shock_speed() * sr.time[k];
@@ -248,9 +248,10 @@ TEST(DiagnosticsRun, ReflectedBoreMovesAtTheExactSpeed) {
   const double heap_force = 1500.0 * 0.5 * beta * bore.heap_depth() * bore.heap_depth();
   EXPECT_NEAR(sr.wall_force.back(), heap_force, 0.01 * heap_force);
   EXPECT_TRUE(std::isnan(r.events.stop_time));  // the gate never closes
-  std::printf("[ bore ] shock up to %.2f cells upstream, x_steepest_rise within %.2f cells of the exact jump; speed %.4f "
-              "m/s (exact %.4f); wall force %.2f N/m (heap at rest %.2f)\n",
-              behind, off, mean_speed, bore.shock_speed(), sr.wall_force.back(), heap_force);
+  std::printf(
+      "[ bore ] shock up to %.2f cells upstream, x_steepest_rise within %.2f cells of the exact jump; speed %.4f "
+      "m/s (exact %.4f); wall force %.2f N/m (heap at rest %.2f)\n",
+      behind, off, mean_speed, bore.shock_speed(), sr.wall_force.back(), heap_force);
 }
 
 // The paper's benchmark on a coarse grid. The front (cells deeper than front_depth) reaches the wall
@@ -306,7 +307,8 @@ TEST(DiagnosticsRun, PaperCaseImpactShockSupportWallForceAndStop) {
   EXPECT_LT(e.stop_time, s.output.t_end);
   for (std::size_t k = 0; k < sr.size(); ++k)
     if (sr.time[k] >= e.stop_time) {
-      EXPECT_LE(sr.u_max[k], s.output.rest_froude * std::sqrt(s.physics.gravity * s.inflow.depth)) << "t = " << sr.time[k];
+      EXPECT_LE(sr.u_max[k], s.output.rest_froude * std::sqrt(s.physics.gravity * s.inflow.depth))
+          << "t = " << sr.time[k];
     }
   EXPECT_GT(sr.deposited.back(), 0.85 * sr.released.back());
   // the deposit's toe: 0.78 m here (400 cells) since the toe film drains into the heap; 0.89 m before,

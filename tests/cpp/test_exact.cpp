@@ -13,8 +13,11 @@ namespace {
 
 constexpr double g = 9.81;
 
-struct Case { double hl, hr, beta; };
-const std::vector<Case> wet_cases = {{1.0, 0.5, g}, {1.0, 0.1, g}, {10.0, 1.0, g}, {2.0, 1e-3, 0.3 * g}, {1.0, 0.999, g}};
+struct Case {
+  double hl, hr, beta;
+};
+const std::vector<Case> wet_cases = {
+    {1.0, 0.5, g}, {1.0, 0.1, g}, {10.0, 1.0, g}, {2.0, 1e-3, 0.3 * g}, {1.0, 0.999, g}};
 
 double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
 
@@ -154,9 +157,11 @@ TEST(DamBreak, CellAveragesMatchBruteForceQuadrature) {
     const double xa = d.x0 + d.fan_head_speed() * t, xb = d.x0 + d.fan_tail_speed() * t;
     const double xs = d.x0 + d.front_speed() * t;
     // Cells straddling each wave edge, one inside the fan, one spanning everything.
-    const std::vector<std::pair<double, double>> cells = {
-        {xa - 0.03, xa + 0.05}, {xb - 0.04, xb + 0.02}, {xs - 0.01, xs + 0.07},
-        {0.5 * (xa + xb) - 0.1, 0.5 * (xa + xb) + 0.1}, {xa - 0.2, xs + 0.3}};
+    const std::vector<std::pair<double, double>> cells = {{xa - 0.03, xa + 0.05},
+                                                          {xb - 0.04, xb + 0.02},
+                                                          {xs - 0.01, xs + 0.07},
+                                                          {0.5 * (xa + xb) - 0.1, 0.5 * (xa + xb) + 0.1},
+                                                          {xa - 0.2, xs + 0.3}};
     for (auto [a, b] : cells) {
       EXPECT_NEAR(d.cell_average_h(a, b, t), midpoint_average(d, a, b, t, false), 1e-6) << hr << " " << a;
       EXPECT_NEAR(d.cell_average_m(a, b, t), midpoint_average(d, a, b, t, true), 1e-6) << hr << " " << a;
@@ -278,9 +283,11 @@ namespace {
 template <class Solution>
 std::pair<double, double> pde_residuals(const Solution& s, double beta, double a, double x, double t, double h_scale,
                                         double u_scale, double t_scale, double eps = 1e-5) {
-  const State c = s.at(x, t), xp = s.at(x + eps, t), xm = s.at(x - eps, t), tp = s.at(x, t + eps), tm = s.at(x, t - eps);
+  const State c = s.at(x, t), xp = s.at(x + eps, t), xm = s.at(x - eps, t), tp = s.at(x, t + eps),
+              tm = s.at(x, t - eps);
   const double ht = (tp.h - tm.h) / (2 * eps), ut = (tp.u - tm.u) / (2 * eps);
-  const double qx = (xp.h * xp.u - xm.h * xm.u) / (2 * eps), ux = (xp.u - xm.u) / (2 * eps), hx = (xp.h - xm.h) / (2 * eps);
+  const double qx = (xp.h * xp.u - xm.h * xm.u) / (2 * eps), ux = (xp.u - xm.u) / (2 * eps),
+               hx = (xp.h - xm.h) / (2 * eps);
   const double mass_scale = std::abs(ht) + std::abs(qx) + h_scale / t_scale;
   const double mom_scale = std::abs(ut) + std::abs(c.u * ux) + std::abs(beta * hx) + std::abs(a) + u_scale / t_scale;
   return {std::abs(ht + qx) / mass_scale, std::abs(ut + c.u * ux + beta * hx - a) / mom_scale};
@@ -289,7 +296,8 @@ std::pair<double, double> pde_residuals(const Solution& s, double beta, double a
 }  // namespace
 
 TEST(SimpleWave, SolvesTheEquationsAlongCharacteristicsBeforeBreaking) {
-  const double beta = 0.631 * g * std::cos(M_PI / 6), a = g * std::sin(M_PI / 6) - g * std::cos(M_PI / 6) * std::tan(22 * M_PI / 180);
+  const double beta = 0.631 * g * std::cos(M_PI / 6),
+               a = g * std::sin(M_PI / 6) - g * std::cos(M_PI / 6) * std::tan(22 * M_PI / 180);
   const SimpleWave w{0.1, 0.1, 0.05, 0.3, beta, a};
   const double tb = w.breaking_time();
   EXPECT_NEAR(tb, 0.05 / (3 * std::sqrt(2.0) * std::exp(-0.5) * 0.1 * std::sqrt(beta * 0.1)), 1e-15);
@@ -379,13 +387,16 @@ TEST(ParabolicCap, SpreadingSolvesTheOdeAndTheEquations) {
 TEST(ReflectedBore, FluxFormWithAKJumpDiffersFromOneKInsideTheJump) {
   const double h1 = 0.03, u1 = 1.5, beta_act = 0.631 * g, beta_pass = 3.056 * g;
   // the same K on both sides: (E20) is (E10)
-  EXPECT_LT(rel(flux_form_heap_depth(h1, u1, beta_pass, beta_pass), ReflectedBore(h1, u1, beta_pass).heap_depth()), 1e-12);
+  EXPECT_LT(rel(flux_form_heap_depth(h1, u1, beta_pass, beta_pass), ReflectedBore(h1, u1, beta_pass).heap_depth()),
+            1e-12);
   const double h2 = flux_form_heap_depth(h1, u1, beta_act, beta_pass);
   const double s = -h1 * u1 / (h2 - h1);
-  EXPECT_LT(std::abs(-s * h1 * u1 - (0.5 * beta_pass * h2 * h2 - h1 * u1 * u1 - 0.5 * beta_act * h1 * h1)) / (beta_pass * h2 * h2), 1e-13);
+  EXPECT_LT(std::abs(-s * h1 * u1 - (0.5 * beta_pass * h2 * h2 - h1 * u1 * u1 - 0.5 * beta_act * h1 * h1)) /
+                (beta_pass * h2 * h2),
+            1e-13);
   // the flux form's smaller upstream pressure (K_act) pushes less momentum into the jump: a lower heap
   const double one_k = ReflectedBore(h1, u1, beta_pass).heap_depth();
   EXPECT_LT(h2, 0.97 * one_k);
-  std::printf("[ K jump ] h1 %.3f u1 %.2f: heap %.5f (one K, passive, inside the jump) vs %.5f (flux form), %+.2f %%\n", h1,
-              u1, one_k, h2, 100 * (h2 / one_k - 1));
+  std::printf("[ K jump ] h1 %.3f u1 %.2f: heap %.5f (one K, passive, inside the jump) vs %.5f (flux form), %+.2f %%\n",
+              h1, u1, one_k, h2, 100 * (h2 / one_k - 1));
 }

@@ -83,8 +83,10 @@ TEST_F(Files, NewNamesAndRegularFilesMayBeWritten) {
 
 TEST_F(Files, TargetsThatAreNotRegularFilesAreRefused) {
   ASSERT_EQ(::mkfifo(file("fifo").c_str(), 0600), 0);
-  EXPECT_NE(why_not_writable(file("fifo"), true).find("it is a FIFO (named pipe), not a regular file"), std::string::npos);
-  EXPECT_NE(why_not_writable("/dev/null", true).find("it is a character device, not a regular file"), std::string::npos);
+  EXPECT_NE(why_not_writable(file("fifo"), true).find("it is a FIFO (named pipe), not a regular file"),
+            std::string::npos);
+  EXPECT_NE(why_not_writable("/dev/null", true).find("it is a character device, not a regular file"),
+            std::string::npos);
   EXPECT_NE(why_not_writable(dir.string(), true).find("it is a folder"), std::string::npos);
   touch("target.h5");
   fs::create_symlink(file("target.h5"), file("link.h5"));
@@ -142,7 +144,8 @@ TEST(InChild, IgnoresTheFileSizeLimit) {
     ::setrlimit(RLIMIT_FSIZE, &small);
     const int f = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
     const std::string block(8192, 'x');
-    const bool failed = ::write(f, block.data(), block.size()) == 4096 && ::write(f, block.data(), 1) < 0 && errno == EFBIG;
+    const bool failed =
+        ::write(f, block.data(), block.size()) == 4096 && ::write(f, block.data(), 1) < 0 && errno == EFBIG;
     send(fd, failed ? "EFBIG" : "no error");
   });
   fs::remove(path);

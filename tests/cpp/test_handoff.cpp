@@ -47,11 +47,13 @@ TEST(Handoff, AResultCrossesBitForBit) {
   handoff::Unpacker u(p.bytes);
   const Result back = handoff::unpack_result(u);
   EXPECT_TRUE(u.done());
-  EXPECT_TRUE(same_bits(back.x, r.x) && same_bits(back.time, r.time) && same_bits(back.h, r.h) && same_bits(back.u, r.u));
+  EXPECT_TRUE(same_bits(back.x, r.x) && same_bits(back.time, r.time) && same_bits(back.h, r.h) &&
+              same_bits(back.u, r.u));
   EXPECT_EQ(back.h.rows(), 2);
   EXPECT_EQ(back.strata.rows(), 4);
   EXPECT_EQ(back.isochrons.rows(), 2);
-  for (const SeriesQuantity& q : series_quantities) EXPECT_TRUE(same_bits(back.series.*q.column, r.series.*q.column)) << q.name;
+  for (const SeriesQuantity& q : series_quantities)
+    EXPECT_TRUE(same_bits(back.series.*q.column, r.series.*q.column)) << q.name;
   EXPECT_EQ(back.materials, r.materials);
   EXPECT_TRUE(same_bits(back.strata, r.strata) && same_bits(back.isochrons, r.isochrons));
   EXPECT_TRUE(same_bits(back.isochron_time, r.isochron_time));
@@ -60,7 +62,8 @@ TEST(Handoff, AResultCrossesBitForBit) {
   EXPECT_EQ(back.steps, 1234);
   EXPECT_TRUE(back.complete);
   EXPECT_EQ(back.scenario_toml, r.scenario_toml);  // a NUL inside is kept
-  for (const ProvenanceQuantity& q : provenance_quantities) EXPECT_EQ(back.provenance.*q.member, r.provenance.*q.member);
+  for (const ProvenanceQuantity& q : provenance_quantities)
+    EXPECT_EQ(back.provenance.*q.member, r.provenance.*q.member);
   EXPECT_EQ(back.provenance.restarts, 3);
 }
 

@@ -67,7 +67,8 @@ Result small_result(int cells = 10) {
 chute::Checkpoint layered_checkpoint() {
   chute::Checkpoint c{small_result(), {}};
   Result& r = c.result;
-  r.scenario_toml = small_scenario(10, "[inflow]\nmaterials = [{name = \"grey\", volume = 5.0}, {name = \"red\", volume = 5.0}]\n");
+  r.scenario_toml =
+      small_scenario(10, "[inflow]\nmaterials = [{name = \"grey\", volume = 5.0}, {name = \"red\", volume = 5.0}]\n");
   r.materials = {"grey", "red"};
   r.strata = Eigen::ArrayXXd::Random(6, 10).abs();
   r.isochrons = Eigen::ArrayXXd::Random(2, 10).abs();
@@ -99,8 +100,7 @@ void expect_same(const Result& a, const Result& b) {
     const auto &x = a.series.*c.column, &y = b.series.*c.column;
     EXPECT_TRUE(std::equal(x.begin(), x.end(), y.begin(), y.end(), same)) << c.name;
   }
-  for (const auto& e : chute::event_quantities)
-    EXPECT_TRUE(same(a.events.*e.member, b.events.*e.member)) << e.name;
+  for (const auto& e : chute::event_quantities) EXPECT_TRUE(same(a.events.*e.member, b.events.*e.member)) << e.name;
   EXPECT_EQ(a.steps, b.steps);
   EXPECT_EQ(a.complete, b.complete);
   EXPECT_EQ(a.scenario_toml, b.scenario_toml);
@@ -273,8 +273,7 @@ TEST_F(Hdf5, ReadingForeignFilesThrowsWithThePath) {
 
   // valid files with one piece removed
   const std::vector<std::pair<std::string, std::string>> removals = {
-      {"h", ""}, {"x", ""}, {"series/front", ""}, {"series", ""}, {"", "steps"}, {"", "scenario"},
-      {"", "stop_time"}};
+      {"h", ""}, {"x", ""}, {"series/front", ""}, {"series", ""}, {"", "steps"}, {"", "scenario"}, {"", "stop_time"}};
   for (const auto& [link, attr] : removals) {
     const std::string path = file("foreign.h5");
     chute::write_result(path, small_result());
@@ -344,9 +343,9 @@ TEST_F(Hdf5, WriteRefusesWhatItMustNotReplace) {
   fs::create_symlink(file("target.h5"), file("link.h5"));
   std::ofstream(file("ro.h5")) << "keep\n";
   fs::permissions(file("ro.h5"), fs::perms::owner_read);
-  for (const auto& [name, why] : {std::pair{"fifo.h5", "it is a FIFO (named pipe), not a regular file"},
-                                  std::pair{"link.h5", "it is a symbolic link, not a regular file"},
-                                  std::pair{"ro.h5", "it is read-only"}}) {
+  for (const auto& [name, why] :
+       {std::pair{"fifo.h5", "it is a FIFO (named pipe), not a regular file"},
+        std::pair{"link.h5", "it is a symbolic link, not a regular file"}, std::pair{"ro.h5", "it is read-only"}}) {
     const std::string path = file(name);
     const std::string msg = error_of([&] { chute::write_result(path, small_result()); });
     EXPECT_EQ(msg.rfind("cannot write '" + path + "': " + why, 0), 0u) << msg;
@@ -407,7 +406,7 @@ TEST_F(Hdf5, CheckpointFileReplacesOnlyCheckpoints) {
 
   chute::CheckpointFile first(file("c.h5"), ""), second(file("c.h5"), "");
   first.write(r, resume);
-  first.write(r, resume);  // its own checkpoint
+  first.write(r, resume);   // its own checkpoint
   second.write(r, resume);  // another run's checkpoint: marked, may be replaced
   first.remove();           // no longer the file it wrote: kept
   EXPECT_TRUE(fs::exists(file("c.h5")));
@@ -431,8 +430,10 @@ TEST_F(Hdf5, RunFilesAreCheckedTogether) {
   EXPECT_EQ(why({file("out.h5"), file("out.checkpoint.h5"), file("s.toml"), ""}), "");
   EXPECT_NE(why({again, "", file("s.toml"), ""}).find("the run's scenario is read from it"), std::string::npos);
   EXPECT_EQ(why({file("out.h5"), "", file("out.h5"), ""}), "");  // a scenario that is no file is not an input
-  EXPECT_NE(why({file("out.h5"), again, file("s.toml"), ""}).find("the run's scenario is read from it"), std::string::npos);
-  EXPECT_NE(why({file("out.h5"), (dir / "." / "out.h5").string(), "", ""}).find("it is the output file"), std::string::npos);
+  EXPECT_NE(why({file("out.h5"), again, file("s.toml"), ""}).find("the run's scenario is read from it"),
+            std::string::npos);
+  EXPECT_NE(why({file("out.h5"), (dir / "." / "out.h5").string(), "", ""}).find("it is the output file"),
+            std::string::npos);
   EXPECT_NE(why({file("out.h5"), file("notes.txt"), "", ""}).find("not a chute checkpoint"), std::string::npos);
   EXPECT_NE(why({file("out.h5"), file("run.h5"), "", ""}).find("a chute result, not a checkpoint"), std::string::npos);
   EXPECT_EQ(why({file("stopped.h5"), file("c.h5"), "", file("stopped.h5")}), "");  // continued in place
@@ -491,8 +492,19 @@ TEST_F(Hdf5, DatasetsCarryFletcher32AndGroupsTheirChecksums) {
   chute::write_result(file("c.h5"), c.result, &c.resume);
   const hid_t f = H5Fopen(file("c.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   ASSERT_GE(f, 0);
-  std::vector<std::string> numeric = {"x", "time", "h", "u", "strata", "isochrons", "isochron_time", "resume/h",
-                                      "resume/m", "resume/u", "resume/tracers", "resume/isochrons", "resume/isochron_time"};
+  std::vector<std::string> numeric = {"x",
+                                      "time",
+                                      "h",
+                                      "u",
+                                      "strata",
+                                      "isochrons",
+                                      "isochron_time",
+                                      "resume/h",
+                                      "resume/m",
+                                      "resume/u",
+                                      "resume/tracers",
+                                      "resume/isochrons",
+                                      "resume/isochron_time"};
   for (const auto& col : chute::series_quantities) numeric.push_back(std::string("series/") + col.name);
   for (const std::string& name : numeric) EXPECT_TRUE(chute::h5detail::has_fletcher32(f, name.c_str())) << name;
   const auto listed = [](const std::vector<chute::h5detail::Checksum>& items) {
@@ -554,9 +566,11 @@ TEST_F(Hdf5, ChangedContentsAreRefusedNamingTheItem) {
        },
        "attribute 'scenario' does not match its checksum"},
       {[](hid_t f) { rewrite_attr(f, "stop_time", 0.5); }, "attribute 'stop_time' does not match its checksum"},
-      {[](hid_t f) { H5Ldelete(f, "isochrons", H5P_DEFAULT); }, "dataset 'isochrons' is missing (the file's checksums list it)"},
+      {[](hid_t f) { H5Ldelete(f, "isochrons", H5P_DEFAULT); },
+       "dataset 'isochrons' is missing (the file's checksums list it)"},
       {[](hid_t f) { H5Adelete(f, "checksums"); }, "missing attribute 'checksums' (its datasets have checksums)"},
-      {[](hid_t f) { rewrite_attr(f, "checksums", "chute checksums 1\ndataset x 12\n"); }, "attribute 'checksums' is damaged (line 2)"},
+      {[](hid_t f) { rewrite_attr(f, "checksums", "chute checksums 1\ndataset x 12\n"); },
+       "attribute 'checksums' is damaged (line 2)"},
       {[](hid_t f) {
          const hid_t g = H5Gopen2(f, "resume", H5P_DEFAULT);
          rewrite_attr(g, "next_sample", 1.003);
@@ -585,16 +599,20 @@ TEST_F(Hdf5, ResultsThatDoNotFitTheirScenarioAreRefused) {
       {[](Result& r) { r.x[3] += 1e-12; }, "dataset 'x' is not its scenario's cell centres: x[3]"},
       {[](Result& r) { r.materials[1] = "blue"; }, "dataset 'material' does not hold its scenario's inflow.materials"},
       {[](Result& r) { r.time[1] = 0.6; }, "dataset 'time' has snapshot 1 at 0.6 s, its scenario at 0.5 s"},
-      {[](Result& r) { r.h(2, 4) = -1e-300; }, "dataset 'h' = -1e-300 m in snapshot 2, cell 4: allowed finite depths >= 0"},
+      {[](Result& r) { r.h(2, 4) = -1e-300; },
+       "dataset 'h' = -1e-300 m in snapshot 2, cell 4: allowed finite depths >= 0"},
       {[](Result& r) { r.h(0, 0) = chute::undefined; }, "dataset 'h' = nan m in snapshot 0, cell 0"},
       {[](Result& r) { r.u(1, 9) = INFINITY; }, "dataset 'u' = inf m/s in snapshot 1, cell 9"},
       {[](Result& r) { r.strata(0, 0) = chute::undefined; }, "dataset 'strata' has a value that is not finite"},
       {[](Result& r) { r.isochron_time[0] = 7.0; }, "dataset 'isochron_time' = 7 s"},
-      {[](Result& r) { r.series.time[3] = r.series.time[2]; }, "dataset 'series/time' has row 3 at 0.5 s: allowed 0 first"},
+      {[](Result& r) { r.series.time[3] = r.series.time[2]; },
+       "dataset 'series/time' has row 3 at 0.5 s: allowed 0 first"},
       {[](Result& r) { r.series.time[0] = 1e-3; }, "dataset 'series/time' has row 0"},
       {[](Result& r) { r.steps = 3; }, "attribute 'steps' = 3: allowed at least the series rows after the first (4)"},
-      {[](Result& r) { r.time.pop_back(), r.complete = true; }, "attribute 'complete' = 1, but the snapshots or the series stop"},
-      {[](Result& r) { r.events.impact_time = -0.5; }, "attribute 'impact_time' = -0.5 s: allowed NaN (it did not happen) or 0"},
+      {[](Result& r) { r.time.pop_back(), r.complete = true; },
+       "attribute 'complete' = 1, but the snapshots or the series stop"},
+      {[](Result& r) { r.events.impact_time = -0.5; },
+       "attribute 'impact_time' = -0.5 s: allowed NaN (it did not happen) or 0"},
       {[](Result& r) { r.events.impact_velocity = INFINITY; }, "attribute 'impact_velocity' = inf m s-1"},
       {[](Result& r) { r.provenance.restarts = -1; }, "attribute 'restarts' = -1: allowed >= 0"},
   };
@@ -622,7 +640,8 @@ TEST_F(Hdf5, ResumeStatesOutOfRangeAreRefused) {
        "attribute 'steps' = 9223372036854775807 differs from the result's steps = 1234"},
       {[](ResumeState& r) { r.steps = -1; }, "attribute 'steps' = -1 differs"},
       {[](ResumeState& r) { r.next_output = 2; }, "attribute 'next_output' = 2: allowed the result's 3 snapshots"},
-      {[](ResumeState& r) { r.time = chute::undefined; }, "attribute 'time' = nan s: allowed from the last snapshot or series row at 1 s to output.t_end = 1 s"},
+      {[](ResumeState& r) { r.time = chute::undefined; },
+       "attribute 'time' = nan s: allowed from the last snapshot or series row at 1 s to output.t_end = 1 s"},
       {[](ResumeState& r) { r.time = 0.9; }, "attribute 'time' = 0.9 s"},
       {[](ResumeState& r) { r.next_sample = chute::undefined; },
        "attribute 'next_sample' = nan s: allowed time < next_sample <= time + output.series_interval = 1 + 0.005 s"},
@@ -630,12 +649,14 @@ TEST_F(Hdf5, ResumeStatesOutOfRangeAreRefused) {
       {[](ResumeState& r) { r.next_sample = 1.5; }, "attribute 'next_sample' = 1.5 s"},
       {[](ResumeState& r) { r.speed = -1.0; }, "attribute 'speed' = -1 m/s: allowed a finite speed >= 0"},
       {[](ResumeState& r) { r.released = INFINITY; }, "attribute 'released' = inf: allowed a finite volume"},
-      {[](ResumeState& r) { r.initial_volume = 1.0; }, "attribute 'initial_volume' = 1 m3 differs from the first series row's volume 0 m3"},
+      {[](ResumeState& r) { r.initial_volume = 1.0; },
+       "attribute 'initial_volume' = 1 m3 differs from the first series row's volume 0 m3"},
       {[](ResumeState& r) { r.events.stop_time = 0.5; }, "attribute 'stop_time' = 0.5 s differs from the result's nan"},
       {[](ResumeState& r) { r.m[3] = chute::undefined; }, "dataset 'm' has a value that is not finite"},
       {[](ResumeState& r) { r.h[0] = -1.0; }, "dataset 'h' has a negative depth"},
       {[](ResumeState& r) { r.tracers(1, 1) = INFINITY; }, "dataset 'tracers' has a value that is not finite"},
-      {[](ResumeState& r) { r.isochron_time[1] = 2.0; }, "dataset 'isochron_time' = 2 s: allowed NaN (not taken) or 0 <= t <= time = 1 s"},
+      {[](ResumeState& r) { r.isochron_time[1] = 2.0; },
+       "dataset 'isochron_time' = 2 s: allowed NaN (not taken) or 0 <= t <= time = 1 s"},
   };
   for (const auto& [change, expected] : changes) {
     ResumeState r = good.resume;
@@ -678,11 +699,12 @@ TEST_F(Hdf5, EarlierFilesLoadWithTheirSeriesUnderTodaysNames) {
     ASSERT_EQ(r.series.x_steepest_rise.size(), stored.size()) << name;
     EXPECT_EQ(std::memcmp(r.series.x_steepest_rise.data(), stored.data(), stored.size() * sizeof(double)), 0) << name;
     ASSERT_EQ(r.series.deposit_length.size(), r.series.size()) << name;
-    EXPECT_TRUE(std::all_of(r.series.deposit_length.begin(), r.series.deposit_length.end(),
-                            [](double v) { return std::isnan(v); }))
-        << name;  // not recorded then
+    EXPECT_TRUE(std::all_of(r.series.deposit_length.begin(), r.series.deposit_length.end(), [](double v) {
+      return std::isnan(v);
+    })) << name;  // not recorded then
   }
-  EXPECT_NO_THROW(chute::read_checkpoint(std::string(CHUTE_SOURCE_DIR) + "/tests/data/earlier_checksummed_checkpoint.h5"));
+  EXPECT_NO_THROW(
+      chute::read_checkpoint(std::string(CHUTE_SOURCE_DIR) + "/tests/data/earlier_checksummed_checkpoint.h5"));
 }
 
 // The renamed column is still covered by the checksum the earlier file stored under its former name.
@@ -705,7 +727,8 @@ TEST_F(Hdf5, AChangedColumnOfAnEarlierFileIsRefusedUnderItsFormerName) {
 TEST(Hdf5Tables, TheMemoryEstimateCountsEverySeriesColumn) {
   // the memory estimate counts the columns that a file holds
   const Result r = small_result();
-  const std::string path = (fs::temp_directory_path() / ("chute_columns_" + std::to_string(::getpid()) + ".h5")).string();
+  const std::string path =
+      (fs::temp_directory_path() / ("chute_columns_" + std::to_string(::getpid()) + ".h5")).string();
   chute::write_result(path, r);
   const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   ASSERT_GE(f, 0);

@@ -31,8 +31,9 @@ TEST(Materials, VolumeIsTheSumUnlessGiven) {
   } catch (const chute::ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("inflow.materials add up to 15"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(chute::parse_scenario("[inflow]\nmaterials = [{name = \"a\", volume = 1.0}, {name = \"a\", volume = 2.0}]"),
-               chute::ScenarioError);
+  EXPECT_THROW(
+      chute::parse_scenario("[inflow]\nmaterials = [{name = \"a\", volume = 1.0}, {name = \"a\", volume = 2.0}]"),
+      chute::ScenarioError);
   EXPECT_THROW(chute::parse_scenario("[inflow]\nmaterials = [{name = \"a\", volume = -1.0}]"), chute::ScenarioError);
   EXPECT_THROW(chute::parse_scenario("[inflow]\nmaterials = [{name = \"a\"}]"), chute::ScenarioError);
 }
@@ -47,8 +48,8 @@ TEST(Materials, EachIsConservedAndTheStrataFollowTheRelease) {
   const double dx = s.channel.length / n, per_material = 3e-3 / s.channel.width;  // m^2 per unit width
   std::vector<double> centroid;
   for (Eigen::Index k = 0; k < layers; ++k) {
-    const Eigen::ArrayXd layer = k == 0 ? Eigen::ArrayXd(top.row(0).transpose())
-                                        : Eigen::ArrayXd((top.row(k) - top.row(k - 1)).transpose());
+    const Eigen::ArrayXd layer =
+        k == 0 ? Eigen::ArrayXd(top.row(0).transpose()) : Eigen::ArrayXd((top.row(k) - top.row(k - 1)).transpose());
     EXPECT_NEAR(layer.sum() * dx, per_material, 1e-12 * per_material) << "material " << r.materials[k];
     EXPECT_GT(layer.minCoeff(), -1e-12) << "material " << r.materials[k];
     centroid.push_back((layer * r.x).sum() / layer.sum());
@@ -114,8 +115,9 @@ TEST(Materials, TheIsochronsLayTheReleasesOneUponAnother) {
     Eigen::Index first = n;
     for (Eigen::Index j = 0; j < n; ++j)
       if (here[j]) first = std::min(first, j);
-    const double overlaid = k + 1 < layers ? double((here && thickness.row(k + 1).transpose() > 0.0).count()) / double(here.count())
-                                           : double(here.count()) / double(in_deposit.count());
+    const double overlaid =
+        k + 1 < layers ? double((here && thickness.row(k + 1).transpose() > 0.0).count()) / double(here.count())
+                       : double(here.count()) / double(in_deposit.count());
     std::printf("layer %s: cells %ld..%ld, %s over %.3f\n", r.materials[k].c_str(), long(first), long(n),
                 k + 1 < layers ? "overlaid by the next" : "the deposit's surface", overlaid);
     EXPECT_EQ(here.count(), n - first) << r.materials[k] << " is one segment from the wall";
@@ -127,7 +129,8 @@ TEST(Materials, TheIsochronsLayTheReleasesOneUponAnother) {
 
 TEST(Materials, AReleaseThatNeverRestsHasTheFinalStateAsItsIsochron) {
   // stopped at 2 s, before the releases after the first have come to rest
-  const chute::Scenario s = chute::parse_scenario(five_colours, "fig8.toml", {"output.t_end=2.0", "output.times=[2.0]"});
+  const chute::Scenario s =
+      chute::parse_scenario(five_colours, "fig8.toml", {"output.t_end=2.0", "output.times=[2.0]"});
   const chute::Result r = chute::simulate(s);
   ASSERT_TRUE(r.complete) << r.message;
   const Eigen::ArrayXd deposit = final_deposit(s, r);
@@ -142,7 +145,8 @@ TEST(Materials, AReleaseThatNeverRestsHasTheFinalStateAsItsIsochron) {
 }
 
 TEST(Materials, StrataRoundTripThroughHdf5) {
-  const chute::Scenario s = chute::parse_scenario(five_colours, "fig8.toml", {"output.t_end=3.0", "output.times=[1.0, 3.0]"});
+  const chute::Scenario s =
+      chute::parse_scenario(five_colours, "fig8.toml", {"output.t_end=3.0", "output.times=[1.0, 3.0]"});
   chute::Result r = chute::simulate(s);
   r.scenario_toml = chute::to_toml(s);
   const std::string path = ::testing::TempDir() + "strata.h5";

@@ -41,13 +41,22 @@ TEST(OutputSchema, TheRecorderFillsEachColumnFromItsQuantity) {
   recorder.sample(s);
   const Series& r = recorder.result.series;
   // each column against the quantity of its name, written out here (not taken from the table)
-  const std::vector<std::pair<const std::vector<double>*, double>> expected = {
-      {&r.time, s.time},           {&r.released, s.released},   {&r.outflow, s.outflow},
-      {&r.volume, d.volume},       {&r.u_max, d.u_max},         {&r.x_u_max, d.x_u_max},
-      {&r.h_wall, d.h_wall},       {&r.front, d.front},         {&r.u_mean, d.u_mean},
-      {&r.shock, d.shock},         {&r.x_steepest_rise, d.x_steepest_rise},
-      {&r.support, d.support},     {&r.deposited, d.deposited}, {&r.deposit_length, d.deposit_length},
-      {&r.wall_force, d.wall_force}, {&r.wall_pressure, d.wall_pressure}};
+  const std::vector<std::pair<const std::vector<double>*, double>> expected = {{&r.time, s.time},
+                                                                               {&r.released, s.released},
+                                                                               {&r.outflow, s.outflow},
+                                                                               {&r.volume, d.volume},
+                                                                               {&r.u_max, d.u_max},
+                                                                               {&r.x_u_max, d.x_u_max},
+                                                                               {&r.h_wall, d.h_wall},
+                                                                               {&r.front, d.front},
+                                                                               {&r.u_mean, d.u_mean},
+                                                                               {&r.shock, d.shock},
+                                                                               {&r.x_steepest_rise, d.x_steepest_rise},
+                                                                               {&r.support, d.support},
+                                                                               {&r.deposited, d.deposited},
+                                                                               {&r.deposit_length, d.deposit_length},
+                                                                               {&r.wall_force, d.wall_force},
+                                                                               {&r.wall_pressure, d.wall_pressure}};
   ASSERT_EQ(expected.size() + 1, series_count);  // and shock_speed, after the run
   for (const auto& [column, value] : expected) {
     ASSERT_EQ(column->size(), 1u);

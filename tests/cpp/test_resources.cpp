@@ -111,8 +111,9 @@ TEST(Resources, RefusalSaysTheEstimateAndWhatIsAvailable) {
             "with 36 snapshots on this machine (fewer snapshots allow more: output.times, output.every)");
   // an override of the cells is named as the source
   const Scenario big = parse_scenario("", "s.toml", {"numerics.cells = 3000"});
-  EXPECT_EQ(error_of(big, limit(3e6), {" numerics.cells = 3000"}).rfind("--set numerics.cells: numerics.cells = 3000 ", 0),
-            0u);
+  EXPECT_EQ(
+      error_of(big, limit(3e6), {" numerics.cells = 3000"}).rfind("--set numerics.cells: numerics.cells = 3000 ", 0),
+      0u);
   EXPECT_EQ(error_of(big, limit(3e6), {"numerics.cfl=0.3"}).rfind("s.toml: ", 0), 0u);
 }
 

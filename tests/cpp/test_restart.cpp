@@ -82,9 +82,9 @@ Checkpoint stopped_run(const Scenario& s, long long stop_after) {
 
 Result resumed(const Scenario& s, Checkpoint c) {
   Simulation sim(s, c.resume);
-  return simulate(sim, [](double, long long) { return true; }, {}, std::move(c.result));
+  return simulate(
+      sim, [](double, long long) { return true; }, {}, std::move(c.result));
 }
-
 
 }  // namespace
 
@@ -124,8 +124,8 @@ TEST(Restart, ThroughCheckpointFilesIsBitwiseTheUninterruptedRun) {
   Simulation sim(with_checkpoints);
   Result start;
   start.scenario_toml = to_toml(with_checkpoints);  // a file carries its scenario
-  const Result checked = simulate(sim, [](double, long long) { return true; },
-                                  Checkpoints::from(with_checkpoints.output, write), start);
+  const Result checked = simulate(
+      sim, [](double, long long) { return true; }, Checkpoints::from(with_checkpoints.output, write), start);
   expect_identical(whole, checked);  // writing checkpoints changes nothing
   ASSERT_EQ(files.size(), 3u);
   for (const std::string& file : files) {
@@ -183,7 +183,8 @@ TEST(Restart, EveryCheckpointPassesTheChecksOnLoad) {
       EXPECT_NO_THROW(h5detail::check_resume(state, so_far, s));
     };
     Simulation sim(s);
-    const Result whole = simulate(sim, [](double, long long) { return true; }, Checkpoints{check, 0.0, 1});
+    const Result whole = simulate(
+        sim, [](double, long long) { return true; }, Checkpoints{check, 0.0, 1});
     EXPECT_EQ(written, whole.steps);
     EXPECT_NO_THROW(h5detail::check_contents(whole, s));
   }
@@ -195,7 +196,8 @@ TEST(Restart, TheStepCountCannotOverflow) {
   Checkpoint c = stopped_run(s, 10);
   c.resume.steps = std::numeric_limits<long long>::max();
   Simulation sim(s, c.resume);
-  const Result r = simulate(sim, [](double, long long) { return true; }, {}, c.result);
+  const Result r = simulate(
+      sim, [](double, long long) { return true; }, {}, c.result);
   EXPECT_FALSE(r.complete);
   EXPECT_NE(r.message.find("the step count cannot grow further"), std::string::npos) << r.message;
   EXPECT_EQ(r.steps, std::numeric_limits<long long>::max());
@@ -222,13 +224,12 @@ TEST(Restart, MessagesGiveTheTimeWithItsDigits) {
   s.output.checkpoint_steps = 1;
   Simulation sim(s);
   std::vector<std::string> checkpoints;
-  const Result r = simulate(sim, [](double, long long steps) { return steps < 1; },
-                            Checkpoints::from(s.output, [&](Result so_far, const ResumeState&) {
-                              checkpoints.push_back(so_far.message);
-                            }));
+  const Result r = simulate(
+      sim, [](double, long long steps) { return steps < 1; },
+      Checkpoints::from(s.output, [&](Result so_far, const ResumeState&) { checkpoints.push_back(so_far.message); }));
   ASSERT_EQ(checkpoints.size(), 1u);
-  for (const auto& [message, prefix] : {std::pair{r.message, "interrupted at t = "},
-                                        std::pair{checkpoints[0], "checkpoint at t = "}}) {
+  for (const auto& [message, prefix] :
+       {std::pair{r.message, "interrupted at t = "}, std::pair{checkpoints[0], "checkpoint at t = "}}) {
     ASSERT_EQ(message.rfind(prefix, 0), 0u) << message;
     EXPECT_NEAR(std::stod(message.substr(std::strlen(prefix))), sim.time(), 1e-8 * sim.time()) << message;
   }
@@ -257,7 +258,7 @@ TEST(Faults, NaNInTheStateStopsTheRunNamingTheCell) {
   ASSERT_NE(at, std::string::npos) << r.message;
   const int cell = std::stoi(r.message.substr(at + 8));
   EXPECT_LE(std::abs(cell - 120), 3) << r.message;  // the NaN spreads one stencil per step
-  EXPECT_EQ(r.time, std::vector<double>{0.0});       // the t = 0 snapshot is kept
+  EXPECT_EQ(r.time, std::vector<double>{0.0});      // the t = 0 snapshot is kept
   EXPECT_GE(r.series.size(), 1u);
 }
 

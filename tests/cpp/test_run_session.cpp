@@ -62,9 +62,7 @@ TEST(RunSession, AStoppedRunWritesARestartableOutputReadOnceToTheSameBits) {
   const Scenario s = short_case();
   const Result whole = simulate(s);
   ASSERT_TRUE(whole.complete) << whole.message;
-  {
-    std::ofstream(dir / "s.toml") << to_toml(s);
-  }
+  { std::ofstream(dir / "s.toml") << to_toml(s); }
   RunSession first(s, dir / "s.toml", {}, {dir / "run.h5", dir / "run.checkpoint.h5", dir / "s.toml", ""});
   const Result stopped = first.run(stop_after(whole.steps / 2));
   EXPECT_FALSE(stopped.complete);
@@ -72,7 +70,8 @@ TEST(RunSession, AStoppedRunWritesARestartableOutputReadOnceToTheSameBits) {
   EXPECT_TRUE(fs::exists(dir / "run.checkpoint.h5"));  // the periodic checkpoints stay: the run is not complete
 
   const long long reads = h5detail::files_read();
-  RunSession again = RunSession::resume({dir / "again.h5", dir / "again.checkpoint.h5", dir / "s.toml", dir / "run.h5"});
+  RunSession again =
+      RunSession::resume({dir / "again.h5", dir / "again.checkpoint.h5", dir / "s.toml", dir / "run.h5"});
   EXPECT_EQ(again.other_build_warning(), "");  // the same build
   const Result resumed = again.run({});
   EXPECT_EQ(h5detail::files_read() - reads, 1);  // the output continued from, once; nothing else

@@ -103,8 +103,8 @@ TEST(SavageHutterPhysics, ADryFrontExtendsWhereTheMaterialSpreadsOntoTheBed) {
   EXPECT_LT(p.rise(0.1, -2.0, 0.0, 0.0), 0.0);  // moving away from it
   EXPECT_GT(p.rise(0.0, 0.0, 0.1, -2.0), 0.0);  // spreading upstream onto the dry cell
   EXPECT_LT(p.rise(0.0, 0.0, 0.1, 0.5), 0.0);
-  EXPECT_EQ(p.rise(0.0, 0.0, 0.0, 0.0), 0.0);   // two dry cells
-  EXPECT_EQ(p.rise(0.1, 0.5, 0.2, 0.25), -0.25); // wet cells: the velocity difference
+  EXPECT_EQ(p.rise(0.0, 0.0, 0.0, 0.0), 0.0);     // two dry cells
+  EXPECT_EQ(p.rise(0.1, 0.5, 0.2, 0.25), -0.25);  // wet cells: the velocity difference
 }
 
 TEST(PhysicsOf, EachOption) {
@@ -156,9 +156,11 @@ TEST(PhysicsOf, EachOption) {
 TEST(SavageHutterPhysics, TheSchemesJacobianIsTheFluxJacobianWithTheseEigenvalues) {
   SavageHutter p;
   p.g_normal = 9.81 * std::cos(radians(40.0));
-  struct Case { double h, m, k; };
-  const std::vector<Case> cases = {{0.05, 0.01, 0.631}, {0.2, -0.3, 3.0559}, {1.0, 0.0, 1.0},
-                                   {0.01, 0.05, 3.0559}, {0.3, 2.0, 0.42}, {2.5e-3, -1e-4, 1.7}};
+  struct Case {
+    double h, m, k;
+  };
+  const std::vector<Case> cases = {{0.05, 0.01, 0.631},  {0.2, -0.3, 3.0559}, {1.0, 0.0, 1.0},
+                                   {0.01, 0.05, 3.0559}, {0.3, 2.0, 0.42},    {2.5e-3, -1e-4, 1.7}};
   for (const Case& c : cases) {
     p.k_active = c.k, p.k_passive = 0.5 * c.k;
     for (const bool extending : {true, false}) {
@@ -171,11 +173,14 @@ TEST(SavageHutterPhysics, TheSchemesJacobianIsTheFluxJacobianWithTheseEigenvalue
           (fh_plus.momentum - fh_minus.momentum) / (2 * eh), (fm_plus.momentum - fm_minus.momentum) / (2 * em);
       // A(w) dw for the unit differences: the columns of the scheme's Jacobian
       const double u = p.velocity(c.h, c.m);
-      const auto column_h = p.jacobian_times(c.h, u, extending, 1.0, 0.0), column_m = p.jacobian_times(c.h, u, extending, 0.0, 1.0);
+      const auto column_h = p.jacobian_times(c.h, u, extending, 1.0, 0.0),
+                 column_m = p.jacobian_times(c.h, u, extending, 0.0, 1.0);
       EXPECT_EQ(column_h.mass, 0.0);
       EXPECT_EQ(column_m.mass, 1.0);
-      EXPECT_LE(std::abs(column_h.momentum - J(1, 0)), 1e-6 * (std::abs(J(1, 0)) + u * u)) << c.h << " " << c.m << " " << k;
-      EXPECT_LE(std::abs(column_m.momentum - J(1, 1)), 1e-6 * (std::abs(J(1, 1)) + std::abs(u))) << c.h << " " << c.m << " " << k;
+      EXPECT_LE(std::abs(column_h.momentum - J(1, 0)), 1e-6 * (std::abs(J(1, 0)) + u * u))
+          << c.h << " " << c.m << " " << k;
+      EXPECT_LE(std::abs(column_m.momentum - J(1, 1)), 1e-6 * (std::abs(J(1, 1)) + std::abs(u)))
+          << c.h << " " << c.m << " " << k;
       Eigen::EigenSolver<Eigen::Matrix2d> solver(J);
       ASSERT_EQ(solver.info(), Eigen::Success);
       Eigen::Vector2d lambda = solver.eigenvalues().real();
@@ -223,7 +228,7 @@ TEST(SavageHutterPhysics, FrictionProjectionNeverReversesTheMotion) {
   for (double m : momenta)
     for (double d : impulses) {
       const double r = SavageHutter::project_friction(m, d);
-      EXPECT_GE(r * m, 0.0) << m << " " << d;           // never changes sign
+      EXPECT_GE(r * m, 0.0) << m << " " << d;                // never changes sign
       EXPECT_LE(std::abs(r), std::abs(m)) << m << " " << d;  // never accelerates
       if (std::abs(m) <= d) {
         EXPECT_EQ(r, 0.0) << m << " " << d;  // exactly at rest
@@ -248,7 +253,7 @@ TEST(SavageHutterPhysics, StaticHoldAndBalancedGradients) {
   EXPECT_EQ(yield, p.friction);
   EXPECT_TRUE(p.holds(0.05, 0.0, 0.05, 0.0, dt, dx, yield));
   EXPECT_FALSE(p.holds(0.05, 0.0, 0.05, 0.0, dt, dx, 0.0));  // no friction: gravity moves it
-  const double stoppable = (yield - p.g_along) * dt;            // m/s the step's friction can take
+  const double stoppable = (yield - p.g_along) * dt;         // m/s the step's friction can take
   EXPECT_TRUE(p.holds(0.05, 0.99 * stoppable * 0.05, 0.05, 0.0, dt, dx, yield));
   EXPECT_FALSE(p.holds(0.05, 1.01 * stoppable * 0.05, 0.05, 0.0, dt, dx, yield));
   EXPECT_TRUE(p.holds(0.0, 0.0, 0.0, 0.0, dt, dx, 0.0));  // two dry cells at rest exchange nothing
@@ -258,7 +263,8 @@ TEST(SavageHutterPhysics, StaticHoldAndBalancedGradients) {
   ASSERT_LT(range.lower, range.upper);
   for (const double gradient : {range.lower, range.upper}) {
     EXPECT_TRUE(p.holds(0.05, 0.0, 0.05 + gradient * dx * (1 - 1e-9), 0.0, dt, dx, yield)) << gradient;
-    EXPECT_FALSE(p.holds(0.05, 0.0, 0.05 + gradient * dx * (1 + 1e-6) + std::copysign(1e-12, gradient), 0.0, dt, dx, yield))
+    EXPECT_FALSE(
+        p.holds(0.05, 0.0, 0.05 + gradient * dx * (1 + 1e-6) + std::copysign(1e-12, gradient), 0.0, dt, dx, yield))
         << gradient;
   }
   SavageHutter lake = p;
@@ -281,7 +287,8 @@ TEST(SavageHutterPhysics, SourceStepIsGravityThenTheFrictionProjection) {
   const double h = 0.05, dt = 1e-3;
   for (const double m : {-0.1, -1e-5, 0.0, 1e-5, 0.1}) {
     const double driven = m + dt * p.g_along * h;
-    EXPECT_EQ(source_step<CoulombFriction>(p, m, dt, h), SavageHutter::project_friction(driven, dt * p.friction * h)) << m;
+    EXPECT_EQ(source_step<CoulombFriction>(p, m, dt, h), SavageHutter::project_friction(driven, dt * p.friction * h))
+        << m;
     EXPECT_GE(source_step<CoulombFriction>(p, m, dt, h) * driven, 0.0) << m;
   }
   EXPECT_EQ(source_step<CoulombFriction>(p, 1e-5, dt, h), 0.0);  // friction exceeds gravity here: it stops

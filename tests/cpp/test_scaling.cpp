@@ -73,8 +73,9 @@ void expect_similar(const Scenario& base, const char* name) {
     ASSERT_TRUE(r.complete) << r.message;
     const double v = std::sqrt(L);
     const double gap_h = relative_gap(r.h, L, one.h), gap_u = relative_gap(r.u, v, one.u);
-    std::printf("[ %s L = %g ] steps %lld / %lld, h/L and u/sqrt(L) off by %.1e, %.1e (largest, relative), %.1e, %.1e (L1)\n",
-                name, L, r.steps, one.steps, gap_h, gap_u, relative_l1(r.h, L, one.h), relative_l1(r.u, v, one.u));
+    std::printf(
+        "[ %s L = %g ] steps %lld / %lld, h/L and u/sqrt(L) off by %.1e, %.1e (largest, relative), %.1e, %.1e (L1)\n",
+        name, L, r.steps, one.steps, gap_h, gap_u, relative_l1(r.h, L, one.h), relative_l1(r.u, v, one.u));
     if (L != 100.0) {  // exact in binary
       EXPECT_EQ(r.steps, one.steps) << name << " L = " << L;
       EXPECT_EQ(gap_h, 0.0) << name << " L = " << L;
@@ -124,8 +125,9 @@ TEST(FieldScaleDamBreak, TheFanStaysActiveAtLowStrainRates) {
       e_passive += std::abs(h - passive.cell_average_h(j * dx, (j + 1) * dx, t)) * dx;
       volume += h * dx;
     }
-    std::printf("[ field dam break %4d ] L1(h) against Ritter with K_act %.3e m^2, with K_pass %.3e m^2 (volume %.1f m^2)\n",
-                n, e_active, e_passive, volume);
+    std::printf(
+        "[ field dam break %4d ] L1(h) against Ritter with K_act %.3e m^2, with K_pass %.3e m^2 (volume %.1f m^2)\n", n,
+        e_active, e_passive, volume);
     EXPECT_LT(e_active, 0.1 * e_passive) << n;
     EXPECT_LT(e_active, 0.01 * volume) << n;
     errors.push_back(e_active);

@@ -148,7 +148,8 @@ TEST(ScenarioToml, Keys) {
   EXPECT_EQ(keys.size(), 43u);
   EXPECT_EQ(keys.front(), "channel.length");
   EXPECT_EQ(keys.back(), "output.checkpoint_steps");
-  for (const char* key : {"physics.earth_pressure", "physics.k_switch", "inflow.model", "inflow.silo_height", "inflow.hydrograph", "numerics.limiter", "output.times", "output.every"})
+  for (const char* key : {"physics.earth_pressure", "physics.k_switch", "inflow.model", "inflow.silo_height",
+                          "inflow.hydrograph", "numerics.limiter", "output.times", "output.every"})
     EXPECT_NE(std::find(keys.begin(), keys.end(), key), keys.end()) << key;
 }
 
@@ -183,8 +184,9 @@ TEST(ScenarioToml, LoadErrorsNameThePath) {
 
 TEST(ScenarioToml, LoadStopsAtTheSizeCapAndNamesTheFileOnReadErrors) {
   // an endless device is refused once past the cap, not read forever
-  EXPECT_EQ(error_of_file("/dev/zero"), "/dev/zero: cannot read the scenario file: it holds more than 16 MB: "
-                                        "allowed scenario files up to 16 MB");
+  EXPECT_EQ(error_of_file("/dev/zero"),
+            "/dev/zero: cannot read the scenario file: it holds more than 16 MB: "
+            "allowed scenario files up to 16 MB");
   // reading /proc/self/mem from offset 0 fails with EIO (an I/O error, not std::ios_base::failure)
   EXPECT_EQ(error_of_file("/proc/self/mem"), "/proc/self/mem: cannot read the scenario file: Input/output error");
   EXPECT_EQ(error_of_file(std::string("bad\0name", 8)),
@@ -237,14 +239,16 @@ TEST(ScenarioToml, EverySpacesSnapshotsEvenlyAndCombinesWithTimes) {
 }
 
 TEST(ScenarioToml, ListedTimesPastTEndSayWhatToDo) {
-  EXPECT_EQ(error_of("[output]\ntimes = [1.0, 2.5]", {"output.t_end=2"}),
-            "s.toml: output.times[1] = 2.5 is out of range: allowed strictly increasing times with 0 <= t <= "
-            "output.t_end = 2 (for snapshots that follow t_end, give output.times = \"paper\" or [] with output.every)");
+  EXPECT_EQ(
+      error_of("[output]\ntimes = [1.0, 2.5]", {"output.t_end=2"}),
+      "s.toml: output.times[1] = 2.5 is out of range: allowed strictly increasing times with 0 <= t <= "
+      "output.t_end = 2 (for snapshots that follow t_end, give output.times = \"paper\" or [] with output.every)");
   EXPECT_EQ(error_of("[output]\ntimes = \"panels\""),
             "s.toml: output.times = \"panels\" is not a schedule of snapshots: allowed paper or a list of times (did "
             "you mean 'paper'?)");
-  EXPECT_EQ(error_of("[output]\ntimes = 1.0"), "s.toml: output.times must be \"paper\" or an array of numbers, got "
-                                              "floating-point 1.0");
+  EXPECT_EQ(error_of("[output]\ntimes = 1.0"),
+            "s.toml: output.times must be \"paper\" or an array of numbers, got "
+            "floating-point 1.0");
   EXPECT_EQ(error_of("[output]\nevery = -1"), "s.toml: output.every = -1 is out of range: allowed every >= 0 (s)");
   EXPECT_EQ(error_of("[output]\nt_end = 1000\nevery = 0.001"),
             "s.toml: output.every = 0.001 s with output.t_end = 1000 s would take more than 100000 snapshots: "
@@ -261,7 +265,8 @@ TEST(ScenarioToml, KeyInfosComeFromTheKeyTable) {
     EXPECT_EQ(infos[i].key, scenario_keys()[i]);
     EXPECT_FALSE(infos[i].allowed.empty() || infos[i].meaning.empty()) << infos[i].key;
     // the default reads back as the default
-    EXPECT_EQ(to_toml(parse_scenario("", "s.toml", {infos[i].key + "=" + infos[i].default_value})), to_toml(parse_scenario("")))
+    EXPECT_EQ(to_toml(parse_scenario("", "s.toml", {infos[i].key + "=" + infos[i].default_value})),
+              to_toml(parse_scenario("")))
         << infos[i].key;
   }
   const KeyInfo volume = describe_key("inflow.volume");
@@ -289,7 +294,8 @@ TEST(ScenarioToml, OverridesNameWhoGaveThem) {
   } catch (const ScenarioError& e) {
     EXPECT_STREQ(e.what(), "with_values numerics.cfl: numerics.cfl = 0.7 is out of range: allowed 0 < cfl <= 0.5");
   }
-  EXPECT_EQ(error_of("", {"numerics.cfl=0.7"}), "--set numerics.cfl: numerics.cfl = 0.7 is out of range: allowed 0 < cfl <= 0.5");
+  EXPECT_EQ(error_of("", {"numerics.cfl=0.7"}),
+            "--set numerics.cfl: numerics.cfl = 0.7 is out of range: allowed 0 < cfl <= 0.5");
 }
 
 // --- overrides ---
@@ -324,10 +330,12 @@ TEST(ScenarioToml, OverrideErrors) {
   const std::string allowed = ": allowed a TOML value (a number, true, \"text\", [...]) or a bare word";
   EXPECT_EQ(error_of("", {"output.checkpoint_steps=18446744073709551616"}),
             "--set output.checkpoint_steps: 18446744073709551616 is not a TOML value: Error while parsing decimal "
-            "integer: '18446744073709551616' is not representable in 64 bits" + allowed);
+            "integer: '18446744073709551616' is not representable in 64 bits" +
+                allowed);
   EXPECT_EQ(error_of("", {"channel.slope=-1e999"}),
             "--set channel.slope: -1e999 is not a TOML value: Error while parsing floating-point: '1e999' could not "
-            "be interpreted as a value" + allowed);
+            "be interpreted as a value" +
+                allowed);
   EXPECT_EQ(error_of("", {"output.times=[1.0, 2.0"}),
             "--set output.times: [1.0, 2.0 is not a TOML value: Error while parsing array: encountered end-of-file" +
                 allowed);
@@ -349,12 +357,14 @@ TEST(ScenarioToml, RangeErrors) {
       {"[channel]\nwidth = -0.1", "s.toml: channel.width = -0.1 is out of range: allowed width > 0 (m)"},
       {"[material]\ninternal_friction = 0",
        "s.toml: material.internal_friction = 0 is out of range: allowed 0 < internal_friction < 90 (deg)"},
-      {"[material]\nbed_friction = -1", "s.toml: material.bed_friction = -1 is out of range: allowed 0 <= bed_friction < 90 (deg)"},
+      {"[material]\nbed_friction = -1",
+       "s.toml: material.bed_friction = -1 is out of range: allowed 0 <= bed_friction < 90 (deg)"},
       {"[material]\ndensity = 0", "s.toml: material.density = 0 is out of range: allowed density > 0 (kg/m^3)"},
       {"[physics]\ngravity = 0", "s.toml: physics.gravity = 0 is out of range: allowed gravity > 0 (m/s^2)"},
       {"[physics]\nearth_pressure = 0",
        "s.toml: physics.earth_pressure = 0 is out of range: allowed savage-hutter, hydrostatic or a number K > 0"},
-      {"[initial]\ndepth_left = -0.01", "s.toml: initial.depth_left = -0.01 is out of range: allowed depth_left >= 0 (m)"},
+      {"[initial]\ndepth_left = -0.01",
+       "s.toml: initial.depth_left = -0.01 is out of range: allowed depth_left >= 0 (m)"},
       {"[inflow]\ndepth = 0", "s.toml: inflow.depth = 0 is out of range: allowed depth > 0 (m)"},
       {"[inflow]\nvelocity = -1", "s.toml: inflow.velocity = -1 is out of range: allowed velocity >= 0 (m/s)"},
       {"[inflow]\nvolume = 0",
@@ -363,7 +373,8 @@ TEST(ScenarioToml, RangeErrors) {
       {"[numerics]\ncfl = 0.7", "s.toml: numerics.cfl = 0.7 is out of range: allowed 0 < cfl <= 0.5"},
       {"[numerics]\ndry_ratio = 1", "s.toml: numerics.dry_ratio = 1 is out of range: allowed 0 < dry_ratio < 0.01"},
       {"[numerics]\ndry_depth = 1e-6",
-       "s.toml: unknown key 'numerics.dry_depth' (removed: thresholds scale with the scenario now; use numerics.dry_ratio, "
+       "s.toml: unknown key 'numerics.dry_depth' (removed: thresholds scale with the scenario now; use "
+       "numerics.dry_ratio, "
        "a fraction of the depth scale)"},
       {"[physics]\nactive_strain_rate = 0.5",
        "s.toml: unknown key 'physics.active_strain_rate' (removed: K switching has no dimensional threshold now; use "
@@ -405,12 +416,14 @@ TEST(ScenarioToml, UnknownKeysSuggestTheClosest) {
 
 TEST(ScenarioToml, WrongTypes) {
   EXPECT_EQ(error_of("[numerics]\ncells = \"many\""), "s.toml: numerics.cells must be an integer, got string \"many\"");
-  EXPECT_EQ(error_of("[numerics]\ncells = 2000.0"), "s.toml: numerics.cells must be an integer, got floating-point 2000.0");
+  EXPECT_EQ(error_of("[numerics]\ncells = 2000.0"),
+            "s.toml: numerics.cells must be an integer, got floating-point 2000.0");
   EXPECT_EQ(error_of("[channel]\nlength = \"2\""), "s.toml: channel.length must be a number, got string \"2\"");
   EXPECT_EQ(error_of("[physics]\nnet_driving = 1"), "s.toml: physics.net_driving must be true or false, got integer 1");
   EXPECT_EQ(error_of("[physics]\nfriction = 1"), "s.toml: physics.friction must be a string, got integer 1");
-  EXPECT_EQ(error_of("[physics]\nearth_pressure = true"),
-            "s.toml: physics.earth_pressure must be \"savage-hutter\", \"hydrostatic\" or a number K > 0, got boolean true");
+  EXPECT_EQ(
+      error_of("[physics]\nearth_pressure = true"),
+      "s.toml: physics.earth_pressure must be \"savage-hutter\", \"hydrostatic\" or a number K > 0, got boolean true");
   EXPECT_EQ(error_of("[output]\ntimes = [1, \"2\"]"), "s.toml: output.times[1] must be a number, got string \"2\"");
   EXPECT_EQ(error_of("[inflow]\nhydrograph = [[0, 0.06, 0.37], [1, 0.05]]"),
             "s.toml: inflow.hydrograph[1] must be an array of 3 numbers [time, depth, velocity], got array [1, 0.05]");
@@ -420,24 +433,28 @@ TEST(ScenarioToml, NamedChoices) {
   EXPECT_EQ(error_of("[numerics]\nlimiter = \"minmood\""),
             "s.toml: numerics.limiter = \"minmood\" is not a limiter: allowed minmod, woodward, superbee, vanleer "
             "(did you mean 'minmod'?)");
-  EXPECT_EQ(error_of("[physics]\nfriction = \"colomb\""),
-            "s.toml: physics.friction = \"colomb\" is not a friction law: allowed coulomb, none (did you mean 'coulomb'?)");
+  EXPECT_EQ(
+      error_of("[physics]\nfriction = \"colomb\""),
+      "s.toml: physics.friction = \"colomb\" is not a friction law: allowed coulomb, none (did you mean 'coulomb'?)");
   EXPECT_EQ(error_of("[physics]\nearth_pressure = \"savage\""),
             "s.toml: physics.earth_pressure = \"savage\" is not an earth pressure model: allowed savage-hutter, "
             "hydrostatic or a number K > 0");
-  EXPECT_EQ(error_of("[boundary]\ndownstream = \"inflow\"").rfind(
-                "s.toml: boundary.downstream = \"inflow\" is not a downstream boundary: allowed wall, outflow", 0),
-            0u);
+  EXPECT_EQ(
+      error_of("[boundary]\ndownstream = \"inflow\"")
+          .rfind("s.toml: boundary.downstream = \"inflow\" is not a downstream boundary: allowed wall, outflow", 0),
+      0u);
   Scenario s;
   s.boundary.downstream = BoundaryKind::inflow;
   EXPECT_THROW(validate(s), ScenarioError);
 }
 
 TEST(ScenarioToml, NonFiniteNumbers) {
-  EXPECT_EQ(error_of("[channel]\nslope = nan"), "s.toml: channel.slope = nan is not a finite number: allowed -90 < slope < 90 (deg)");
+  EXPECT_EQ(error_of("[channel]\nslope = nan"),
+            "s.toml: channel.slope = nan is not a finite number: allowed -90 < slope < 90 (deg)");
   EXPECT_EQ(error_of("[initial]\nvelocity = -inf"),
             "s.toml: initial.velocity = -inf is not a finite number: allowed any finite velocity (m/s)");
-  EXPECT_NE(error_of("[output]\ntimes = [1, nan]").find("output.times[1] = nan is not a finite number"), std::string::npos);
+  EXPECT_NE(error_of("[output]\ntimes = [1, nan]").find("output.times[1] = nan is not a finite number"),
+            std::string::npos);
   EXPECT_NE(error_of("[inflow]\nhydrograph = [[0, inf, 0]]").find("inflow.hydrograph[0] = [0.0, inf, 0.0] has a value"),
             std::string::npos);
   EXPECT_NE(error_of("[physics]\nearth_pressure = nan").find("physics.earth_pressure = nan is out of range"),
@@ -498,7 +515,8 @@ TEST(ScenarioToml, Hydrograph) {
 TEST(ScenarioToml, OutputTimes) {
   const std::string allowed = ": allowed strictly increasing times with 0 <= t <= output.t_end = 10";
   EXPECT_TRUE(parse_scenario("[output]\ntimes = []").output.times.empty());  // none listed: only t_end
-  EXPECT_EQ(error_of("[output]\ntimes = [1, 0.5]"), "s.toml: output.times[1] = 0.5 is not later than the time before" + allowed);
+  EXPECT_EQ(error_of("[output]\ntimes = [1, 0.5]"),
+            "s.toml: output.times[1] = 0.5 is not later than the time before" + allowed);
   EXPECT_EQ(error_of("[output]\ntimes = [1, 12]"),
             "s.toml: output.times[1] = 12 is out of range" + allowed +
                 " (for snapshots that follow t_end, give output.times = \"paper\" or [] with output.every)");
@@ -510,9 +528,11 @@ TEST(ScenarioToml, OutputTimes) {
 
 TEST(ScenarioToml, MessagesStayOnOneLineForKeysWithNewlines) {
   // a quoted key, a `--set` item and a TOML syntax error may all carry a newline into the message
-  EXPECT_EQ(error_of("[numerics]\n\"a\\nb\" = 1"), "s.toml: unknown key 'numerics.a\\nb' (did you mean 'numerics.cfl'?)");
-  EXPECT_EQ(error_of("", {"# flat bed\n\n[physics]\nearth_pressure=1"}),
-            "--set # flat bed\\n\\n[physics]\\nearth_pressure: unknown key '# flat bed\\n\\n[physics]\\nearth_pressure'");
+  EXPECT_EQ(error_of("[numerics]\n\"a\\nb\" = 1"),
+            "s.toml: unknown key 'numerics.a\\nb' (did you mean 'numerics.cfl'?)");
+  EXPECT_EQ(
+      error_of("", {"# flat bed\n\n[physics]\nearth_pressure=1"}),
+      "--set # flat bed\\n\\n[physics]\\nearth_pressure: unknown key '# flat bed\\n\\n[physics]\\nearth_pressure'");
   EXPECT_EQ(error_of("", {"numerics.cfl\x1b"}),
             "--set numerics.cfl\\u001B: expected key=value, e.g. --set numerics.cfl=0.4");
   const std::string syntax = error_of("[physics]\nnet_driving = f\nalse\n");
@@ -531,8 +551,9 @@ TEST(ScenarioToml, HugeKeysAndValuesAreNamedNotRepeated) {
   EXPECT_EQ(error_of("[numerics]\ncfl = \"" + a + "\""),
             "s.toml: numerics.cfl must be a number, got string \"" + a.substr(0, 79) + "... (1000002 bytes)");
   const std::string limiter = error_of("[numerics]\nlimiter = \"" + a + "\"");
-  EXPECT_EQ(limiter, "s.toml: numerics.limiter = \"" + a.substr(0, 79) + "... (1000002 bytes) is not a limiter: allowed "
-                     "minmod, woodward, superbee, vanleer");
+  EXPECT_EQ(limiter, "s.toml: numerics.limiter = \"" + a.substr(0, 79) +
+                         "... (1000002 bytes) is not a limiter: allowed "
+                         "minmod, woodward, superbee, vanleer");
   // a cut never splits a UTF-8 character: 79 ASCII bytes, then a 2-byte e-acute that would straddle byte 80
   EXPECT_EQ(scenario_io::clip(std::string(79, 'x') + "\xc3\xa9" + a), std::string(79, 'x') + "... (1000081 bytes)");
   // keys of about the right length are still suggested
@@ -542,7 +563,8 @@ TEST(ScenarioToml, HugeKeysAndValuesAreNamedNotRepeated) {
 
 TEST(ScenarioToml, TEndIsCheckedBeforeThePanelTimesAreCounted) {
   // t_end = inf counted panel times forever; a huge t_end allocated them all before any check
-  EXPECT_EQ(error_of("[output]\nt_end = inf"), "s.toml: output.t_end = inf is not a finite number: allowed t_end > 0 (s)");
+  EXPECT_EQ(error_of("[output]\nt_end = inf"),
+            "s.toml: output.t_end = inf is not a finite number: allowed t_end > 0 (s)");
   EXPECT_EQ(error_of("", {"output.t_end=nan"}),
             "--set output.t_end: output.t_end = nan is not a finite number: allowed t_end > 0 (s)");
   const std::string huge = error_of("[output]\nt_end = 1e300");
@@ -550,7 +572,8 @@ TEST(ScenarioToml, TEndIsCheckedBeforeThePanelTimesAreCounted) {
             std::string::npos)
       << huge;
   EXPECT_EQ(snapshot_times(parse_scenario("[output]\nt_end = 2000").output).size(), paper_panel_times(2000).size() + 1);
-  EXPECT_EQ(snapshot_times(parse_scenario("[output]\nt_end = 1e300\ntimes = [1]").output), (std::vector<double>{1.0, 1e300}));
+  EXPECT_EQ(snapshot_times(parse_scenario("[output]\nt_end = 1e300\ntimes = [1]").output),
+            (std::vector<double>{1.0, 1e300}));
 }
 
 TEST(ScenarioToml, MalformedTableHeadersAreSyntaxErrors) {
@@ -580,8 +603,9 @@ TEST(ScenarioToml, FuzzDictionaryNamesEveryKey) {
 TEST(ScenarioToml, NonAsciiWhereWhitespaceMayStand) {
   // toml++ 3.3 reaches TOML_UNREACHABLE classifying these code points as whitespace (upstream
   // marzer/tomlplusplus#295); the library chute links must still read or refuse them as TOML says
-  for (const char* text : {"\xef\xbb\xbb" "0.06,'''atic", "[numerics]\ncells = 100\xc3\xa9", "\xc2\xa7 = 1",
-                           "[numerics]\ncells = 100 \xe3\x80\x81"}) {
+  for (const char* text : {"\xef\xbb\xbb"
+                           "0.06,'''atic",
+                           "[numerics]\ncells = 100\xc3\xa9", "\xc2\xa7 = 1", "[numerics]\ncells = 100 \xe3\x80\x81"}) {
     const std::string message = error_of(text);
     EXPECT_NE(message.find("TOML syntax error"), std::string::npos) << message;
   }

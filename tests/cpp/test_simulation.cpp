@@ -78,8 +78,8 @@ TEST(PaperCase, MassBalanceGateSnapshotsAndFront) {
   }
   ASSERT_LT(closed, series.size());
   ASSERT_GT(closed, 0u);
-  EXPECT_GE(series.time[closed], t_close);        // not closed early ...
-  EXPECT_LT(series.time[closed - 1], t_close);   // ... nor late (rows every 5 ms)
+  EXPECT_GE(series.time[closed], t_close);      // not closed early ...
+  EXPECT_LT(series.time[closed - 1], t_close);  // ... nor late (rows every 5 ms)
   for (std::size_t k = closed; k < series.size(); ++k) EXPECT_EQ(series.released[k], series.released[closed]);
 
   // Depth never negative.
@@ -144,7 +144,8 @@ TEST(Hydrograph, DeliversTheIntegralOfTheInterpolatedDischarge) {
   auto q = [&](double t) {  // m^2/s, the linear interpolation of depth and velocity, multiplied
     if (t >= tab.back().time) return tab.back().depth * tab.back().velocity;
     const double f = t / tab.back().time;
-    return (tab[0].depth + f * (tab[1].depth - tab[0].depth)) * (tab[0].velocity + f * (tab[1].velocity - tab[0].velocity));
+    return (tab[0].depth + f * (tab[1].depth - tab[0].depth)) *
+           (tab[0].velocity + f * (tab[1].velocity - tab[0].velocity));
   };
   // Reference: composite trapezoid of q on a fine grid (its own error T^3 |q''| / (12 N^2) < 1e-13 m^2).
   auto delivered = [&](double t) {
@@ -227,8 +228,8 @@ TEST(PaperCase, DepositComesToRest) {
       if (r.h(k, j) > 1e-4) fastest = std::max(fastest, std::abs(r.u(k, j)));
       if (r.h(k, j) > 1e-5) film = std::max(film, std::abs(r.u(k, j)));
     }
-    std::printf("[ deposit ] t = %.0f s: max|u| over cells deeper than 0.1 mm %.1e m/s, than 10 um %.1e m/s\n", r.time[k],
-                fastest, film);
+    std::printf("[ deposit ] t = %.0f s: max|u| over cells deeper than 0.1 mm %.1e m/s, than 10 um %.1e m/s\n",
+                r.time[k], fastest, film);
     EXPECT_LT(film, 1e-3) << "t = " << r.time[k];
     for (Eigen::Index j = n - 3; j < n; ++j) EXPECT_EQ(r.u(k, j), 0.0) << "t = " << r.time[k] << " cell " << j;
   }

@@ -106,15 +106,19 @@ TEST(ReflectedBoreKJump, ActiveStreamPassiveJumpFollowsTheOneKRelation) {
     EXPECT_GT(h2, 4.0 * h1);
     const double scale = 0.5 * beta_pass * h2 * h2;
     const double mass = (speed * (h2 - h1) - (q2 - q1)) / q1;
-    one_k.push_back((speed * (q2 - q1) - (q2 * u2 + 0.5 * beta_pass * h2 * h2 - q1 * u1 - 0.5 * beta_pass * h1 * h1)) / scale);
-    flux_form.push_back((speed * (q2 - q1) - (q2 * u2 + 0.5 * beta_pass * h2 * h2 - q1 * u1 - 0.5 * beta_act * h1 * h1)) / scale);
-    std::printf("[ K jump %4d ] shock %.4f m at %.4f m/s; h1 %.5f u1 %.4f | h2 %.5f u2 %.4f; K active on %d/%d of the "
-                "stream, passive on %d/%d of jump+heap; residuals: mass %+.1e, momentum one K %+.2e, flux form %+.2e\n",
-                n, now.x, speed, h1, u1, h2, u2, active_stream, stream, passive_heap, heap, mass, one_k.back(), flux_form.back());
+    one_k.push_back((speed * (q2 - q1) - (q2 * u2 + 0.5 * beta_pass * h2 * h2 - q1 * u1 - 0.5 * beta_pass * h1 * h1)) /
+                    scale);
+    flux_form.push_back(
+        (speed * (q2 - q1) - (q2 * u2 + 0.5 * beta_pass * h2 * h2 - q1 * u1 - 0.5 * beta_act * h1 * h1)) / scale);
+    std::printf(
+        "[ K jump %4d ] shock %.4f m at %.4f m/s; h1 %.5f u1 %.4f | h2 %.5f u2 %.4f; K active on %d/%d of the "
+        "stream, passive on %d/%d of jump+heap; residuals: mass %+.1e, momentum one K %+.2e, flux form %+.2e\n",
+        n, now.x, speed, h1, u1, h2, u2, active_stream, stream, passive_heap, heap, mass, one_k.back(),
+        flux_form.back());
     EXPECT_LT(std::abs(mass), 0.01) << n;
   }
   for (std::size_t k = 0; k + 1 < one_k.size(); ++k) EXPECT_LT(std::abs(one_k[k + 1]), std::abs(one_k[k]));
-  EXPECT_LT(std::abs(one_k.back()), 0.006);                       // measured 0.42 % on 3000 cells
+  EXPECT_LT(std::abs(one_k.back()), 0.006);                             // measured 0.42 % on 3000 cells
   EXPECT_GT(std::abs(flux_form.back()), 5.0 * std::abs(one_k.back()));  // measured 3.3 %
 }
 
@@ -127,8 +131,8 @@ TEST(ReflectedBoreKJump, ActiveStreamPassiveJumpFollowsTheOneKRelation) {
 namespace {
 
 struct Wedge {
-  double zeta;     // deg
-  double gradient; // dh/dx
+  double zeta;      // deg
+  double gradient;  // dh/dx
 };
 
 struct Limits {
@@ -172,15 +176,16 @@ TEST(StaticHeap, EverySlopeInsideTheFrictionBoundStaysBitwiseAtRest) {
     if (lim.low < 0.0) inside.insert(inside.end(), {0.0, 0.999 * lim.low, 0.5 * lim.low});
     for (double s : inside) {
       const std::string limiter(limiter_names()[cases % 4]);
-      EXPECT_TRUE(hold({zeta, s}, limiter)) << "zeta " << zeta << " dh/dx " << s << " limits [" << lim.low << ", "
-                                             << lim.high << "] " << limiter;
+      EXPECT_TRUE(hold({zeta, s}, limiter))
+          << "zeta " << zeta << " dh/dx " << s << " limits [" << lim.low << ", " << lim.high << "] " << limiter;
       ++cases;
     }
     // just outside a limit the heap must move (the test can fail)
     EXPECT_FALSE(hold({zeta, 1.01 * lim.high}, "minmod")) << "zeta " << zeta << " beyond the upper limit";
     EXPECT_FALSE(hold({zeta, lim.low - 0.01 * std::abs(lim.low)}, "minmod")) << "zeta " << zeta << " beyond the lower";
   }
-  std::printf("[ static heap ] %d wedges inside the bound (7 slopes, -10 ... 45 deg) bitwise at rest for 1500 steps\n", cases);
+  std::printf("[ static heap ] %d wedges inside the bound (7 slopes, -10 ... 45 deg) bitwise at rest for 1500 steps\n",
+              cases);
   EXPECT_EQ(cases, 29);
 }
 
@@ -201,7 +206,9 @@ TEST(LakeAtRest, FlatBedIsBitwiseAtRestForEveryLimiter) {
     const Eigen::ArrayXd h = Eigen::ArrayXd::Constant(200, 0.1);
     Simulation sim(s, initial_state(s, h, Eigen::ArrayXd::Zero(200)));
     bool still = true;
-    const Result r = run(sim, [&](double) { still = still && (sim.state().depth() == h).all() && (sim.state().velocity() == 0.0).all(); });
+    const Result r = run(sim, [&](double) {
+      still = still && (sim.state().depth() == h).all() && (sim.state().velocity() == 0.0).all();
+    });
     EXPECT_TRUE(still) << name;
     EXPECT_GT(r.steps, 500);
   }
@@ -221,7 +228,8 @@ TEST(LakeAtRest, InclinedBedOneStepBalancedToRoundOffUpToTheWalls) {
         CentralScheme<decltype(limiter)>(p, 200).step(w, 0.4 * dx / p.max_speed(w.h.maxCoeff(), 0.0), End{}, End{});
       });
       EXPECT_LT(w.velocity().abs().maxCoeff(), 1e-14) << name << " " << zeta;  // measured <= 5e-17 m/s
-      for (int j = 0; j < 200; ++j) EXPECT_NEAR(w.h[w.first() + j], w0.h[w.first() + j], 4e-16) << name << " " << j;  // 1 ulp
+      for (int j = 0; j < 200; ++j)
+        EXPECT_NEAR(w.h[w.first() + j], w0.h[w.first() + j], 4e-16) << name << " " << j;  // 1 ulp
     }
 }
 
@@ -247,8 +255,8 @@ TEST(LakeAtRest, InclinedBedAgainstWallsStaysAtRestToRoundOffForEveryLimiter) {
           });
           ASSERT_TRUE(r.complete) << r.message;
           if (n == 800 && k == 1.0)
-            std::printf("[ lake %+3.0f deg %-8s] 800 cells, 2 s (%lld steps): max|u| %.1e m/s, max|h - h0| %.1e m\n", zeta,
-                        std::string(name).c_str(), r.steps, umax, dh);
+            std::printf("[ lake %+3.0f deg %-8s] 800 cells, 2 s (%lld steps): max|u| %.1e m/s, max|h - h0| %.1e m\n",
+                        zeta, std::string(name).c_str(), r.steps, umax, dh);
           EXPECT_LT(umax, 1e-12) << name << " " << zeta << " K " << k << " " << n;  // measured <= 3e-14 m/s
           EXPECT_LT(dh, 1e-13) << name << " " << zeta << " K " << k << " " << n;
         }
@@ -263,13 +271,14 @@ TEST(LakeAtRest, InclinedBedAgainstWallsStaysAtRestToRoundOffForEveryLimiter) {
 // E_rest its value for the lake of the same volume; (E - E_rest)/(E0 - E_rest) is the share of the
 // released energy still available. Measured: 1.0-1.1 % left after 2 s, 0.5-0.7 % at 20 s; the
 // surface, fitted over the middle half of the deposit, swings by up to 3.1-3.5 deg about the
-// horizontal after 2 s and averages 0.02-0.05 deg over 10-20 s. With a little bed friction (2 deg) the bulk comes to rest exactly, its
-// surface within the static bound |tan(zeta) - dh/dx| <= tan(delta), i.e. within 1.5 deg of horizontal.
+// horizontal after 2 s and averages 0.02-0.05 deg over 10-20 s. With a little bed friction (2 deg) the bulk comes to
+// rest exactly, its surface within the static bound |tan(zeta) - dh/dx| <= tan(delta), i.e. within 1.5 deg of
+// horizontal.
 namespace {
 
 struct Deposit {
-  double excess_2s = 0.0, excess_end = 0.0, max_rise = 0.0;  // energies relative to E0 - E_rest
-  double mean_angle = 0.0, max_angle_late = 0.0;             // deg from horizontal, over t >= 10 s / 2 s
+  double excess_2s = 0.0, excess_end = 0.0, max_rise = 0.0;   // energies relative to E0 - E_rest
+  double mean_angle = 0.0, max_angle_late = 0.0;              // deg from horizontal, over t >= 10 s / 2 s
   double resting_volume = 0.0, volume = 0.0, momentum = 0.0;  // at the end
   Eigen::ArrayXd h;
 };
@@ -278,7 +287,8 @@ double energy(const State& w, const SavageHutter& p) {
   double e = 0.0;
   for (int j = 0; j < w.cells; ++j) {
     const int i = w.first() + j;
-    e += (0.5 * w.h[i] * w.u[i] * w.u[i] + 0.5 * p.g_normal * w.h[i] * w.h[i] - p.g_along * w.centre(j) * w.h[i]) * w.dx;
+    e +=
+        (0.5 * w.h[i] * w.u[i] * w.u[i] + 0.5 * p.g_normal * w.h[i] * w.h[i] - p.g_along * w.centre(j) * w.h[i]) * w.dx;
   }
   return e;
 }
@@ -305,7 +315,10 @@ Deposit relax(int n, double delta_deg, double t_end) {
   // the lake of volume V = 0.04 m^2 against the wall: h = tan(zeta)(x - x_s), 1 - x_s = sqrt(2V/tan(zeta))
   const double tz = std::tan(radians(30.0)), span = std::sqrt(2.0 * 0.04 / tz), xs = 1.0 - span;
   double e_rest = 0.0;  // int over [x_s, 1] of g cos h^2/2 - g sin x h, h linear: Simpson is exact (cubic)
-  auto density = [&](double x) { const double d = tz * (x - xs); return 0.5 * p.g_normal * d * d - p.g_along * x * d; };
+  auto density = [&](double x) {
+    const double d = tz * (x - xs);
+    return 0.5 * p.g_normal * d * d - p.g_along * x * d;
+  };
   e_rest = span / 6.0 * (density(xs) + 4.0 * density(0.5 * (xs + 1.0)) + density(1.0));
   const double e0 = energy(sim.state(), p), available = e0 - e_rest;
   Deposit d;
@@ -336,9 +349,10 @@ Deposit relax(int n, double delta_deg, double t_end) {
 TEST(IdealFluidDeposit, RelaxesTowardsAHorizontalSurface) {
   for (int n : {200, 400}) {
     const Deposit d = relax(n, 0.0, 20.0);
-    std::printf("[ ideal deposit %d ] energy left %.2f %% at 2 s, %.2f %% at 20 s; largest rise in a step %.1e; surface "
-                "within %.2f deg of horizontal after 2 s, mean %.2f deg over 10-20 s\n",
-                n, 100 * d.excess_2s, 100 * d.excess_end, d.max_rise, d.max_angle_late, d.mean_angle);
+    std::printf(
+        "[ ideal deposit %d ] energy left %.2f %% at 2 s, %.2f %% at 20 s; largest rise in a step %.1e; surface "
+        "within %.2f deg of horizontal after 2 s, mean %.2f deg over 10-20 s\n",
+        n, 100 * d.excess_2s, 100 * d.excess_end, d.max_rise, d.max_angle_late, d.mean_angle);
     EXPECT_LT(d.excess_2s, 0.03) << n;
     EXPECT_LT(d.excess_end, d.excess_2s) << n;
     EXPECT_LT(d.max_rise, 1e-5) << n;  // dissipative up to round-off-sized rises (measured <= 3e-6)
@@ -353,10 +367,11 @@ TEST(IdealFluidDeposit, WithSlightFrictionComesToRestInsideTheStaticBound) {
   for (int n : {200, 400}) {
     const Deposit d = relax(n, 2.0, 10.0);
     const double angle = surface_angle(d.h, 1.0 / n, 30.0);
-    std::printf("[ deposit delta 2 %d ] %.2f %% of the volume bitwise at rest, int |hu| dx = %.1e m^2/s, surface %.2f deg\n",
-                n, 100 * d.resting_volume / d.volume, d.momentum, angle);
+    std::printf(
+        "[ deposit delta 2 %d ] %.2f %% of the volume bitwise at rest, int |hu| dx = %.1e m^2/s, surface %.2f deg\n", n,
+        100 * d.resting_volume / d.volume, d.momentum, angle);
     EXPECT_GT(d.resting_volume, 0.9 * d.volume) << n;  // measured 94.2, 95.8 %; the rest: toe film and wall cells
-    EXPECT_LT(std::abs(angle), 1.5) << n;                // inside the bound: [-1.47, 1.52] deg
+    EXPECT_LT(std::abs(angle), 1.5) << n;              // inside the bound: [-1.47, 1.52] deg
     momentum.push_back(d.momentum);
   }
   EXPECT_LT(momentum[1], momentum[0] / 3.0);  // what still moves vanishes with the grid (measured ratio 4)
@@ -399,8 +414,9 @@ TEST_P(Stopping, DeceleratesAtTheFrictionRateAndStopsWithinOneStep) {
     }
     u_prev = u[0], t_prev = t;
   });
-  std::printf("[ stop %4.1f deg %-8s] a = %.6f m/s^2 (measured %.9f ... %.9f), t* = 0.5 s, stopped at %.6f s (dt %.1e)\n",
-              zeta_deg, limiter.c_str(), a, slowest_rate, fastest_rate, t_first_zero, dt_at_stop);
+  std::printf(
+      "[ stop %4.1f deg %-8s] a = %.6f m/s^2 (measured %.9f ... %.9f), t* = 0.5 s, stopped at %.6f s (dt %.1e)\n",
+      zeta_deg, limiter.c_str(), a, slowest_rate, fastest_rate, t_first_zero, dt_at_stop);
   EXPECT_TRUE(uniform);
   EXPECT_LT(spread, 1e-15 * u0);  // the cells differ by round-off only (vectorised and scalar loop ends)
   EXPECT_LT(depth_error, 1e-17);  // round-off of the flux-form depth update
@@ -451,8 +467,10 @@ TEST(FrictionalDeposit, AgainstAWallComesToRest) {
       const SavageHutter p = physics_of(s);
       const double s_lo = (p.g_along - p.friction) / (p.k_passive * p.g_normal);
       const double s_hi = (p.g_along + p.friction) / (p.k_active * p.g_normal);
-      std::printf("[ deposit %2.0f deg %-8s] max|u| at 8 s: %.1e m/s (h > 1 mm), %.1e m/s (h > 10 um); dh/dx %.3f ... %.3f "
-                  "(bound %.3f ... %.3f)\n", zeta, limiter.c_str(), moving, film, lo, hi, s_lo, s_hi);
+      std::printf(
+          "[ deposit %2.0f deg %-8s] max|u| at 8 s: %.1e m/s (h > 1 mm), %.1e m/s (h > 10 um); dh/dx %.3f ... %.3f "
+          "(bound %.3f ... %.3f)\n",
+          zeta, limiter.c_str(), moving, film, lo, hi, s_lo, s_hi);
       EXPECT_LT(film, 1e-3) << limiter << " " << zeta;
       EXPECT_GE(lo, s_lo * (1.0 - 1e-9)) << limiter << " " << zeta;
       EXPECT_LE(hi, s_hi * (1.0 + 1e-9)) << limiter << " " << zeta;

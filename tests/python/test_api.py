@@ -265,7 +265,7 @@ def test_load_and_save_let_other_threads_run(tmp_path):
         for call_it in (lambda: chute.load(tmp_path / "out.h5"), lambda: r.save(tmp_path / "again.h5")):
             ran.clear()
             go = threading.Event()
-            waiting = threading.Thread(target=lambda: (go.wait(), ran.append(time.monotonic())))
+            waiting = threading.Thread(target=lambda go=go: (go.wait(), ran.append(time.monotonic())))
             waiting.start()
             time.sleep(0.1)  # the thread waits for go
             go.set()  # now it wants the GIL, which this thread keeps for 10 s unless the call releases it

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 import chute
-from conftest import installed_program
 from chute import ensembles
 from chute.ensembles import SweepError
+from conftest import installed_program
 
 xr = pytest.importorskip("xarray")
 
@@ -148,7 +148,7 @@ def test_a_batch_gives_each_scenarios_own_run_in_order_for_any_thread_count():
     alone = [chute.run(s) for s in scenarios]
     for threads in (1, 2, 3):
         finished = []
-        batch = chute.run_batch(scenarios, threads=threads, done=lambda k, r: finished.append(k))
+        batch = chute.run_batch(scenarios, threads=threads, done=lambda k, r, finished=finished: finished.append(k))
         assert sorted(finished) == list(range(5))
         for a, b in zip(alone, batch):
             assert np.array_equal(a.h, b.h) and np.array_equal(a.u, b.u) and a.steps == b.steps

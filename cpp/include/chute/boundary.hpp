@@ -78,7 +78,7 @@ class SiloGate {
 
   /// area: m^2 per unit width that entered during a step (negative if it went back into the silo).
   void add_released(double area) { released_ = std::min(capacity_, released_ + area); }
-  double released() const { return released_; }   // m^2 (volume per unit width)
+  double released() const { return released_; }  // m^2 (volume per unit width)
   bool open() const { return released_ < capacity_; }
 
  private:
@@ -108,9 +108,7 @@ inline void fill_ghosts(State& w, const End& end, bool upstream, double rise = 0
         w.h[ghost] = std::max(w.h[mirror] + outward * (2 * k + 1) * rise, 0.0);
         w.m[ghost] = -w.m[mirror], w.u[ghost] = -w.u[mirror];
         break;
-      case End::Type::outflow:
-        w.h[ghost] = w.h[edge], w.m[ghost] = w.m[edge], w.u[ghost] = w.u[edge];
-        break;
+      case End::Type::outflow: w.h[ghost] = w.h[edge], w.m[ghost] = w.m[edge], w.u[ghost] = w.u[edge]; break;
       case End::Type::gate:
       case End::Type::gate_state:
         w.h[ghost] = end.depth, w.m[ghost] = end.depth * end.velocity, w.u[ghost] = end.velocity;

@@ -222,7 +222,8 @@ class CentralScheme {
   /// Rarely needed: where a staggered cell would lose more mass through the centres than its
   /// reconstruction holds, its outgoing centre transfers are scaled down (keep_depth_positive).
   void keep_staggered_depth_positive(const State& w, int first, int last) {
-    keep_depth_positive(hs_.data(), centre_transfer_.data(), 0, first, last, [&](int k) { return staggered_content(w, k); });
+    keep_depth_positive(hs_.data(), centre_transfer_.data(), 0, first, last,
+                        [&](int k) { return staggered_content(w, k); });
   }
 
   /// Back to the cell centres: cell i is the right half of staggered cell i-1 and the left half of
@@ -244,7 +245,8 @@ class CentralScheme {
     const double* __restrict held = held_.data();
     const double* __restrict u = w.u.data();
     const double* __restrict m = w.m.data();
-    const double h_dry = sh_.h_dry, stop = dt * FrictionLaw::yield(sh_);  // the speed friction takes from a resting cell in a step
+    const double h_dry = sh_.h_dry,
+                 stop = dt * FrictionLaw::yield(sh_);  // the speed friction takes from a resting cell in a step
 #pragma omp simd
     for (int k = first - 1; k < end; ++k) {
       const double wet = ((hs[k - 1] > h_dry) & (hs[k + 1] > h_dry)) ? 1.0 : 0.0;  // first order at a dry front
@@ -252,7 +254,8 @@ class CentralScheme {
       dms[k] = wet * Limiter::slope(ms[k] - ms[k - 1], ms[k + 1] - ms[k]);
       // mass through x_{k+1/2}: the part of staggered cell k right of it, less what was there, plus
       // what left through the centre x_{k+1}
-      const double through = 0.5 * hs[k] + 0.125 * dhs[k] - (0.5 * h[k + 1] - 0.125 * dh[k + 1]) + centre_transfer[k + 1];
+      const double through =
+          0.5 * hs[k] + 0.125 * dhs[k] - (0.5 * h[k + 1] - 0.125 * dh[k + 1]) + centre_transfer[k + 1];
       // no mass against the flow: where both neighbours move the same way (or one of them rests,
       // |u| <= the speed friction takes in a step), the staggered averaging's diffusion may slow the
       // transfer but not reverse it; into a resting wet cell the moving one delivers at least its own
@@ -266,7 +269,8 @@ class CentralScheme {
       const double along = down ? std::max(through, into_rest_down) : up ? std::min(through, into_rest_up) : through;
       interface_transfer[k] = held[k] != 0.0 ? 0.0 : along;
     }
-    const double gate_momentum = impose_end(w, upstream, first - 1, dt, lambda) + impose_end(w, downstream, end - 1, dt, lambda);
+    const double gate_momentum =
+        impose_end(w, upstream, first - 1, dt, lambda) + impose_end(w, downstream, end - 1, dt, lambda);
     int negative = 0;
 #pragma omp simd reduction(| : negative)
     for (int i = first; i < end; ++i) {
@@ -339,7 +343,8 @@ class CentralScheme {
       case End::Type::outflow: return 0.0;
       case End::Type::gate_state: {
         const double volume = interface_transfer_[k] * w.dx;  // m^2 per width, the scheme's own flux through the gate
-        if (volume < 0.0) interface_transfer_[k] = 0.0;  // the silo takes nothing back (its state still presses on the flow)
+        if (volume < 0.0)
+          interface_transfer_[k] = 0.0;  // the silo takes nothing back (its state still presses on the flow)
         if (!(volume > end.remaining)) return 0.0;
         const double share = end.remaining / volume;
         interface_transfer_[k] *= share;
@@ -365,8 +370,9 @@ class CentralScheme {
     const double gravity = sh_.gravity_impulse(dt, cell.mean_depth(k));
     const double trial = cell.momentum_before_source(k) + gravity;
     const double source = (ms_[k] - trial) + gravity;
-    return 0.5 * ms_[k] + 0.125 * dms_[k] - (0.5 * w.m[k + 1] - 0.125 * dm_[k + 1]) + centre_transfer_[k + 1] * up_[k + 1] +
-           lambda * 0.5 * sh_.beta(cell.extends(k)) * hp_[k + 1] * hp_[k + 1] - 0.5 * source;
+    return 0.5 * ms_[k] + 0.125 * dms_[k] - (0.5 * w.m[k + 1] - 0.125 * dm_[k + 1]) +
+           centre_transfer_[k + 1] * up_[k + 1] + lambda * 0.5 * sh_.beta(cell.extends(k)) * hp_[k + 1] * hp_[k + 1] -
+           0.5 * source;
   }
 
   /// The positivity repair of both the staggered cells and the cells (rarely needed): cell c in
@@ -400,15 +406,15 @@ class CentralScheme {
   SavageHutter sh_;
   int n_;
   double max_speed_ = 0.0;
-  Eigen::ArrayXd dh_, dm_;          // limited differences of the cell averages
-  Eigen::ArrayXd hp_, up_;          // half-step depth and velocity at the centres
-  Eigen::ArrayXd centre_transfer_;  // lambda m^{n+1/2}: depth moved through each centre x_i, per dx
-  Eigen::ArrayXd hs_, ms_;          // staggered cell averages at t + dt
-  Eigen::ArrayXd dhs_, dms_;        // their limited differences
+  Eigen::ArrayXd dh_, dm_;             // limited differences of the cell averages
+  Eigen::ArrayXd hp_, up_;             // half-step depth and velocity at the centres
+  Eigen::ArrayXd centre_transfer_;     // lambda m^{n+1/2}: depth moved through each centre x_i, per dx
+  Eigen::ArrayXd hs_, ms_;             // staggered cell averages at t + dt
+  Eigen::ArrayXd dhs_, dms_;           // their limited differences
   Eigen::ArrayXd interface_transfer_;  // depth moved through the interfaces x_{k+1/2}, per dx
   Eigen::ArrayXd h_new_, m_new_;
-  Eigen::ArrayXd held_;             // 1 where interface x_{k+1/2} is held at rest by friction, else 0
-  Eigen::ArrayXd rise_;             // velocity rise across x_{k+1/2} as the K rule judges it (SavageHutter::rise)
+  Eigen::ArrayXd held_;  // 1 where interface x_{k+1/2} is held at rest by friction, else 0
+  Eigen::ArrayXd rise_;  // velocity rise across x_{k+1/2} as the K rule judges it (SavageHutter::rise)
 };
 
 }  // namespace chute

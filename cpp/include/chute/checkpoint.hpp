@@ -16,14 +16,15 @@ inline void check_checkpoint(const Scenario& s, const Checkpoint& c) {
   const Result& r = c.result;
   const auto snapshots = Eigen::Index(r.time.size()), layers = Eigen::Index(s.inflow.materials.size());
   const std::size_t times = snapshot_times(s.output).size();
-  const char* why = r.x.size() != s.numerics.cells                                    ? "its x has the wrong number of cells"
-                    : r.h.rows() != snapshots || r.u.rows() != snapshots              ? "its h and u do not match its times"
-                    : r.h.cols() != s.numerics.cells || r.u.cols() != s.numerics.cells ? "its h and u have the wrong width"
-                    : layers > 0 && r.strata.rows() != snapshots * layers             ? "its strata do not match its times"
-                    : c.resume.next_output != snapshots                               ? "its snapshots and its state disagree"
-                    : std::size_t(c.resume.next_output) > times                       ? "it has more snapshots than the scenario"
-                    : r.series.size() == 0                                            ? "it has no series rows"
-                                                                                      : nullptr;
+  const char* why = r.x.size() != s.numerics.cells                       ? "its x has the wrong number of cells"
+                    : r.h.rows() != snapshots || r.u.rows() != snapshots ? "its h and u do not match its times"
+                    : r.h.cols() != s.numerics.cells || r.u.cols() != s.numerics.cells
+                        ? "its h and u have the wrong width"
+                    : layers > 0 && r.strata.rows() != snapshots * layers ? "its strata do not match its times"
+                    : c.resume.next_output != snapshots                   ? "its snapshots and its state disagree"
+                    : std::size_t(c.resume.next_output) > times           ? "it has more snapshots than the scenario"
+                    : r.series.size() == 0                                ? "it has no series rows"
+                                                                          : nullptr;
   if (why) throw std::invalid_argument(std::string("the checkpoint does not fit its scenario: ") + why);
 }
 

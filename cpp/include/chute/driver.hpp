@@ -18,8 +18,8 @@ namespace chute {
 /// result so far (message "checkpoint at t = ...") and the state to continue from. No `write`: none.
 struct Checkpoints {
   std::function<void(Result, const ResumeState&)> write;
-  double interval = 0.0;   // s of wall-clock time; 0 = never
-  long long steps = 0;     // time steps; 0 = never
+  double interval = 0.0;  // s of wall-clock time; 0 = never
+  long long steps = 0;    // time steps; 0 = never
 
   static Checkpoints from(const Output& out, std::function<void(Result, const ResumeState&)> write) {
     return {std::move(write), out.checkpoint_interval, out.checkpoint_steps};

@@ -102,8 +102,8 @@ struct DamBreak {
       return std::make_pair(f, df);
     };
     h_m_ = h_left * detail::bracketed_newton(fdf, rho, 1.0, std::sqrt(rho));
-    u_m_ = 2.0 * (c_l_ - std::sqrt(beta * h_m_));    // (E2)
-    s_ = h_m_ * u_m_ / (h_m_ - h_right);            // (E3)
+    u_m_ = 2.0 * (c_l_ - std::sqrt(beta * h_m_));  // (E2)
+    s_ = h_m_ * u_m_ / (h_m_ - h_right);           // (E3)
   }
 
   double middle_depth() const { return h_m_; }
@@ -158,7 +158,7 @@ struct DamBreak {
     if (hi > lo) {
       const double w1 = 2.0 * c_l_ - (lo - x0) / t, w2 = 2.0 * c_l_ - (hi - x0) / t;
       const double q = w1 * w1 + w1 * w2 + w2 * w2, L = hi - lo;
-      mass += L * q / (27.0 * beta);                                                        // (E6)
+      mass += L * q / (27.0 * beta);                                                         // (E6)
       mom += L * 2.0 / (27.0 * beta) * (c_l_ * q - 0.25 * (w1 + w2) * (w1 * w1 + w2 * w2));  // (E7)
     }
     return {mass / (b - a), mom / (b - a)};
@@ -203,9 +203,7 @@ struct ReflectedBore {
   double shock_speed() const { return s_; }
 
   /// Exact state for x <= x_wall, t >= 0: the stream upstream of the shock, the heap behind it.
-  State at(double x, double t) const {
-    return x < x_wall + s_ * std::max(t, 0.0) ? State{h1, u1} : State{h2_, 0.0};
-  }
+  State at(double x, double t) const { return x < x_wall + s_ * std::max(t, 0.0) ? State{h1, u1} : State{h2_, 0.0}; }
 
  private:
   double h2_, s_;
@@ -221,10 +219,10 @@ struct ReflectedBore {
 /// For zeta >= delta (a <= 0) it never stops (t* = infinity) and the same formulas hold.
 /// Angles in radians.
 struct StoppingLayer {
-  double u0;         // initial velocity, > 0
-  double zeta;       // slope angle
-  double delta;      // bed friction angle
-  double g = 9.81;   // gravitational acceleration
+  double u0;        // initial velocity, > 0
+  double zeta;      // slope angle
+  double delta;     // bed friction angle
+  double g = 9.81;  // gravitational acceleration
 
   double deceleration() const { return g * std::cos(zeta) * (std::tan(delta) - std::tan(zeta)); }
   double stop_time() const {
@@ -266,7 +264,8 @@ struct SimpleWave {
     const double xs = x - 0.5 * accel * t * t, ci = c_inf();
     auto fdf = [&](double xi) {
       const double s = (xi - crest) / width;
-      return std::make_pair(xi + (3.0 * c0(xi) - 2.0 * ci) * t - xs, 1.0 - 6.0 * ci * amplitude * bump(xi) * s / width * t);
+      return std::make_pair(xi + (3.0 * c0(xi) - 2.0 * ci) * t - xs,
+                            1.0 - 6.0 * ci * amplitude * bump(xi) * s / width * t);
     };
     const double lo = xs - (1.0 + 3.0 * amplitude) * ci * t - 1e-12, hi = xs - ci * t + 1e-12;
     return t > 0.0 ? detail::bracketed_newton(fdf, lo, hi, 0.5 * (lo + hi)) : xs;
@@ -286,7 +285,8 @@ struct SimpleWave {
     return std::exp(-s * s);
   }
   std::pair<double, double> gauss(double a, double b, double t) const {
-    static constexpr double node[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831, 0.9061798459386640};
+    static constexpr double node[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831,
+                                       0.9061798459386640};
     static constexpr double weight[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665,
                                          0.2369268850561891};
     double h = 0.0, m = 0.0;
@@ -368,7 +368,8 @@ struct ParabolicCap {
     if (d <= 0.0) return {0.0, 0.0};
     const double HL = centre_depth(t) * L, shape = 1.0 - (p * p + p * q + q * q) / 3.0;
     const double mass = HL * d * shape;
-    const double mom = HL * d * (centre_velocity(t) * shape + spreading_rate(t) * (p + q) * (0.5 - 0.25 * (p * p + q * q)));
+    const double mom =
+        HL * d * (centre_velocity(t) * shape + spreading_rate(t) * (p + q) * (0.5 - 0.25 * (p * p + q * q)));
     return {mass / (b - a), mom / (b - a)};
   }
 };

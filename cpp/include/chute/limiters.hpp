@@ -26,9 +26,7 @@ inline double same_sign(double a, double b) { return std::copysign(0.5, a) + std
 /// Minmod: the smaller difference when both agree in sign; the most diffusive TVD limiter.
 struct Minmod {
   static constexpr std::string_view name = "minmod";
-  static double slope(double a, double b) {
-    return detail::same_sign(a, b) * std::min(std::abs(a), std::abs(b));
-  }
+  static double slope(double a, double b) { return detail::same_sign(a, b) * std::min(std::abs(a), std::abs(b)); }
 };
 
 /// Woodward's monotonized-central limiter: minmod(2a, (a + b)/2, 2b) (van Leer 1977; Tai et al. 2002).
@@ -70,11 +68,13 @@ decltype(auto) with_limiter(std::string_view name, F&& f) {
   using R = decltype(f(Minmod{}));
   if constexpr (std::is_void_v<R>) {
     bool found = false;
-    std::apply([&](auto... l) { ((!found && decltype(l)::name == name ? (f(l), found = true) : false), ...); }, all_limiters{});
+    std::apply([&](auto... l) { ((!found && decltype(l)::name == name ? (f(l), found = true) : false), ...); },
+               all_limiters{});
     if (!found) throw std::invalid_argument("unknown limiter '" + std::string(name) + "'");
   } else {
     std::optional<R> out;
-    std::apply([&](auto... l) { ((!out && decltype(l)::name == name ? (out.emplace(f(l)), true) : false), ...); }, all_limiters{});
+    std::apply([&](auto... l) { ((!out && decltype(l)::name == name ? (out.emplace(f(l)), true) : false), ...); },
+               all_limiters{});
     if (!out) throw std::invalid_argument("unknown limiter '" + std::string(name) + "'");
     return R(std::move(*out));
   }

@@ -71,9 +71,9 @@ class MaterialTracers {
     return std::max(0.0, std::min(hi, released + volume) - std::max(lo, released));
   }
 
-  std::vector<double> ends_;   // m^2, cumulative released volume at which each material ends
-  Eigen::ArrayXXd q_;          // m, (material, cell)
-  Eigen::ArrayXXd transfer_;   // m, (material, interface): depth of each material through x_{j-1/2}
+  std::vector<double> ends_;  // m^2, cumulative released volume at which each material ends
+  Eigen::ArrayXXd q_;         // m, (material, cell)
+  Eigen::ArrayXXd transfer_;  // m, (material, interface): depth of each material through x_{j-1/2}
 };
 
 /// The deposit's isochrons. The deposit of a state is its heap: depth h_j of the deep (h_j >
@@ -98,7 +98,8 @@ class Isochrons {
   /// volumes: m^2 per unit width, released one after another in this order.
   /// front_depth: m, deep-cell threshold; beta: m/s^2, K_pass g cos(zeta) of the Froude number.
   Isochrons(const std::vector<double>& volumes, int cells, double front_depth, double beta)
-      : front_depth_(front_depth), beta_(beta), surface_(Eigen::ArrayXXd::Zero(static_cast<Eigen::Index>(volumes.size()), cells)),
+      : front_depth_(front_depth), beta_(beta),
+        surface_(Eigen::ArrayXXd::Zero(static_cast<Eigen::Index>(volumes.size()), cells)),
         time_(Eigen::ArrayXd::Constant(static_cast<Eigen::Index>(volumes.size()), not_taken)) {
     double total = 0.0;
     for (double v : volumes) ends_.push_back(total += v);
@@ -163,9 +164,9 @@ class Isochrons {
 
   double front_depth_ = 1e-4;  // m
   double beta_ = 0.0;          // m/s^2
-  std::vector<double> ends_;  // m^2, V_k: cumulative released area at which each material ends
-  Eigen::ArrayXXd surface_;   // m, (material, cell): S_k, the deposit when isochron k was taken
-  Eigen::ArrayXd time_;       // s, when each was taken; NaN until then
+  std::vector<double> ends_;   // m^2, V_k: cumulative released area at which each material ends
+  Eigen::ArrayXXd surface_;    // m, (material, cell): S_k, the deposit when isochron k was taken
+  Eigen::ArrayXd time_;        // s, when each was taken; NaN until then
 };
 
 }  // namespace chute

@@ -35,7 +35,9 @@ enum class Sampling {
 
 /// How a quantity is sampled, in words (Python's Result.describe(), README's output table).
 constexpr const char* sampling_text(Sampling s) {
-  return s == Sampling::time_loop ? "each row, by the time loop" : s == Sampling::diagnose ? "each row, by diagnose()" : "after the run";
+  return s == Sampling::time_loop  ? "each row, by the time loop"
+         : s == Sampling::diagnose ? "each row, by diagnose()"
+                                   : "after the run";
 }
 
 /// A column of the series group. `long_name` is the file's attribute; `meaning` says it in full for
@@ -73,8 +75,8 @@ inline std::vector<double> shock_rate(const Series& s) { return rate(s.time, s.s
 
 /// The series columns in file order; the first, time, is the group's dimension scale.
 inline constexpr SeriesQuantity series_quantities[] = {
-    {"time", &Series::time, "s", "time of the series sample", "time of the row: 0, every output.series_interval, and t_end",
-     CHUTE_RECORDED(time)},
+    {"time", &Series::time, "s", "time of the series sample",
+     "time of the row: 0, every output.series_interval, and t_end", CHUTE_RECORDED(time)},
     {"volume", &Series::volume, "m3", "volume in the channel",
      "material in the channel: the sum of h dx times channel.width", CHUTE_DIAGNOSED(volume)},
     {"released", &Series::released, "m3", "volume released through the upstream boundary",
@@ -161,7 +163,7 @@ enum class Placement {
 /// A dataset of the snapshots (x, time, h, u) or of the materials, with its dimensions as the file has them.
 struct Variable {
   const char* name;
-  const char* dims;  // "time, x"
+  const char* dims;   // "time, x"
   const char* units;  // "" for names
   const char* long_name;
   const char* meaning;
@@ -175,8 +177,8 @@ inline constexpr Variable variables[] = {
     {"time", "time", "s", "snapshot time", "snapshot times: output.times, every output.every, and t_end",
      Placement::snapshots},
     {"h", "time, x", "m", "bed-normal flow depth", "flow depth normal to the bed, (time, x)", Placement::snapshots},
-    {"u", "time, x", "m s-1", "depth-averaged velocity along the bed", "depth-averaged velocity along the bed, (time, x)",
-     Placement::snapshots},
+    {"u", "time, x", "m s-1", "depth-averaged velocity along the bed",
+     "depth-averaged velocity along the bed, (time, x)", Placement::snapshots},
     {"material", "material", "", "released material, in release order",
      "names of the materials released in sequence (inflow.materials), in release order", Placement::materials},
     {"strata", "time, material, x", "m",
@@ -207,10 +209,13 @@ struct ProvenanceQuantity {
   const char* name;
   std::string Provenance::*member;
 };
-inline constexpr ProvenanceQuantity provenance_quantities[] = {
-    {"chute_version", &Provenance::version}, {"build_type", &Provenance::build_type},
-    {"git_revision", &Provenance::git_revision}, {"compiler", &Provenance::compiler},
-    {"host", &Provenance::host}, {"started", &Provenance::started}, {"finished", &Provenance::finished}};
+inline constexpr ProvenanceQuantity provenance_quantities[] = {{"chute_version", &Provenance::version},
+                                                               {"build_type", &Provenance::build_type},
+                                                               {"git_revision", &Provenance::git_revision},
+                                                               {"compiler", &Provenance::compiler},
+                                                               {"host", &Provenance::host},
+                                                               {"started", &Provenance::started},
+                                                               {"finished", &Provenance::finished}};
 
 // ---- compile-time checks of the tables against the structs they fill ----
 
@@ -222,7 +227,8 @@ constexpr std::size_t count(Sampling sampling) {
 }
 constexpr bool well_formed() {
   for (const SeriesQuantity& q : series_quantities)
-    if ((q.sampling == Sampling::after_run) != (q.of_row == nullptr) || (q.of_series == nullptr) == (q.of_row == nullptr))
+    if ((q.sampling == Sampling::after_run) != (q.of_row == nullptr) ||
+        (q.of_series == nullptr) == (q.of_row == nullptr))
       return false;
   return true;
 }

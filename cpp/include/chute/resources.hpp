@@ -47,7 +47,7 @@ struct MemoryEstimate {
   double grid = 0.0;       // state, scheme work arrays, cell centres, material tracers
   double snapshots = 0.0;  // h and u (and the strata) at every snapshot, twice
   double series = 0.0;     // series rows, twice (0 when output.series_interval = 0: one row a step, unknown)
-  double per_cell = 0.0;    // bytes of grid and snapshots per cell
+  double per_cell = 0.0;   // bytes of grid and snapshots per cell
   std::size_t snapshot_count = 0;
 
   double total() const { return grid + snapshots + series; }
@@ -63,8 +63,7 @@ inline std::size_t snapshot_count(const Output& out) {
   return snapshot_times(out).size();
 }
 
-inline MemoryEstimate estimate_memory(double cells, std::size_t snapshots, std::size_t materials,
-                                      double series_rows) {
+inline MemoryEstimate estimate_memory(double cells, std::size_t snapshots, std::size_t materials, double series_rows) {
   using namespace resources;
   MemoryEstimate e;
   const double doubles = 8.0, layers = double(materials), count = double(snapshots);
@@ -142,15 +141,15 @@ inline AvailableMemory available_memory() {
   else if (const long pages = ::sysconf(_SC_AVPHYS_PAGES), size = ::sysconf(_SC_PAGESIZE); pages > 0 && size > 0)
     have.bound(double(pages) * double(size), "free physical memory");
   // cgroup v2, then v1 (a huge v1 limit means none)
-  for (const auto& [limit, usage] : {std::pair{"/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory.current"},
-                                     std::pair{"/sys/fs/cgroup/memory/memory.limit_in_bytes",
-                                               "/sys/fs/cgroup/memory/memory.usage_in_bytes"}}) {
+  for (const auto& [limit, usage] :
+       {std::pair{"/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory.current"},
+        std::pair{"/sys/fs/cgroup/memory/memory.limit_in_bytes", "/sys/fs/cgroup/memory/memory.usage_in_bytes"}}) {
     const double l = read_number(limit), used = read_number(usage);
     if (l >= 0 && l < 1e18) have.bound(l - std::max(used, 0.0), std::string("the cgroup limit in ") + limit);
   }
   // address-space and data-segment limits, less what the process already maps
-  for (const auto& [resource, field, name] : {std::tuple{RLIMIT_AS, "VmSize:", "ulimit -v"},
-                                              std::tuple{RLIMIT_DATA, "VmData:", "ulimit -d"}}) {
+  for (const auto& [resource, field, name] :
+       {std::tuple{RLIMIT_AS, "VmSize:", "ulimit -v"}, std::tuple{RLIMIT_DATA, "VmData:", "ulimit -d"}}) {
     rlimit r{};
     if (::getrlimit(resource, &r) != 0 || r.rlim_cur == RLIM_INFINITY) continue;
     const double mapped = std::max(read_number("/proc/self/status", field, 1024.0), 0.0);
@@ -190,18 +189,19 @@ inline MemoryRefusal why_not_enough_memory(const Scenario& s, const AvailableMem
   using resources::number;
   const MemoryEstimate need = estimate_memory(s);
   if (!(need.total() > have.bytes)) return {};
-  const std::string available = "more than the " + bytes_text(have.bytes) + " available (limited by " + have.limit + ")";
+  const std::string available =
+      "more than the " + bytes_text(have.bytes) + " available (limited by " + have.limit + ")";
   const Output& out = s.output;
   const double rows = series_rows(out);
   // the fewest cells check_cells allows
   const MemoryEstimate least = estimate_memory(10.0, need.snapshot_count, s.inflow.materials.size(), rows);
   if (!(least.total() > have.bytes)) {
     const long long most = static_cast<long long>(std::min((have.bytes - need.series) / need.per_cell, 2e9));
-    return {"numerics.cells", "numerics.cells = " + std::to_string(s.numerics.cells) + " needs about " +
-                                  bytes_text(need.total()) + " of memory (" + parts_text(need) + "), " + available +
-                                  ": allowed cells <= " + std::to_string(most) + " with " +
-                                  std::to_string(need.snapshot_count) +
-                                  " snapshots on this machine (fewer snapshots allow more: output.times, output.every)"};
+    return {"numerics.cells",
+            "numerics.cells = " + std::to_string(s.numerics.cells) + " needs about " + bytes_text(need.total()) +
+                " of memory (" + parts_text(need) + "), " + available + ": allowed cells <= " + std::to_string(most) +
+                " with " + std::to_string(need.snapshot_count) +
+                " snapshots on this machine (fewer snapshots allow more: output.times, output.every)"};
   }
   if (least.series > least.snapshots) {  // the series, at the cells asked for
     const auto named = [&](const char* key) {
@@ -214,8 +214,8 @@ inline MemoryRefusal why_not_enough_memory(const Scenario& s, const AvailableMem
                       end = "output.t_end = " + number(out.t_end) + " s";
     const std::string allowed =
         !(most_rows >= 3) ? "allowed a longer output.series_interval with fewer numerics.cells"
-        : t_end           ? "allowed t_end <= " + number(out.series_interval * (most_rows - 2)) + " s with this series_interval"
-                          : "allowed series_interval >= " + number(out.t_end / (most_rows - 2)) + " s for this t_end";
+        : t_end ? "allowed t_end <= " + number(out.series_interval * (most_rows - 2)) + " s with this series_interval"
+                : "allowed series_interval >= " + number(out.t_end / (most_rows - 2)) + " s for this t_end";
     return {t_end ? "output.t_end" : "output.series_interval",
             (t_end ? end + " with " + interval : interval + " with " + end) + " makes " +
                 (std::isfinite(rows) ? number(rows) : std::string("unbounded")) + " series rows that need " +

@@ -26,7 +26,7 @@ struct Series {
   std::vector<double> outflow;   // m^3 that left through the boundaries
   std::vector<double> volume, u_max, x_u_max, u_mean, h_wall, front, shock, x_steepest_rise, support, deposited,
       deposit_length, wall_force, wall_pressure;  // Diagnostics
-  std::vector<double> shock_speed;  // rate(time, shock), filled when the run ends
+  std::vector<double> shock_speed;                // rate(time, shock), filled when the run ends
 
   std::size_t size() const { return time.size(); }
 };
@@ -41,41 +41,41 @@ struct Provenance {
 };
 
 struct Result {
-  Eigen::ArrayXd x;                 // m, cell centres
-  std::vector<double> time;         // s, snapshot times
-  Eigen::ArrayXXd h;                // m, (snapshot, cell), bed-normal depth
-  Eigen::ArrayXXd u;                // m/s, (snapshot, cell), depth-averaged velocity
+  Eigen::ArrayXd x;          // m, cell centres
+  std::vector<double> time;  // s, snapshot times
+  Eigen::ArrayXXd h;         // m, (snapshot, cell), bed-normal depth
+  Eigen::ArrayXXd u;         // m/s, (snapshot, cell), depth-averaged velocity
   Series series;
   std::vector<std::string> materials;  // names of the released materials, in release order (may be empty)
-  Eigen::ArrayXXd strata;           // m, (snapshot * materials + k, cell): the column's tracer shares of
-                                    // materials 0..k stacked (depth-averaged composition, not layers)
-  Eigen::ArrayXXd isochrons;        // m, (material, cell): top of deposit layer k above the bed, nested;
-                                    // layer k lies between isochrons k-1 (the bed for k = 0) and k (materials.hpp)
-  std::vector<double> isochron_time;  // s, (material): when each isochron was taken (the final time if never)
-  Events events;                    // impact and stop (diagnostics.hpp)
-  long long steps = 0;              // time steps taken
-  bool complete = false;            // false if the run stopped before t_end
-  std::string scenario_toml;        // the scenario with every value, defaults included
-  std::string message;              // why an incomplete run stopped (empty when complete)
+  Eigen::ArrayXXd strata;              // m, (snapshot * materials + k, cell): the column's tracer shares of
+                                       // materials 0..k stacked (depth-averaged composition, not layers)
+  Eigen::ArrayXXd isochrons;           // m, (material, cell): top of deposit layer k above the bed, nested;
+                                       // layer k lies between isochrons k-1 (the bed for k = 0) and k (materials.hpp)
+  std::vector<double> isochron_time;   // s, (material): when each isochron was taken (the final time if never)
+  Events events;                       // impact and stop (diagnostics.hpp)
+  long long steps = 0;                 // time steps taken
+  bool complete = false;               // false if the run stopped before t_end
+  std::string scenario_toml;           // the scenario with every value, defaults included
+  std::string message;                 // why an incomplete run stopped (empty when complete)
   Provenance provenance;
 };
 
 /// Everything the time loop carries from one step to the next: with the result recorded so far, a run
 /// continued from it gives bitwise the same result as one never stopped (a checkpoint).
 struct ResumeState {
-  double time = 0.0;                 // s
+  double time = 0.0;  // s
   long long steps = 0;
-  long long next_output = 0;         // index of the next snapshot time
-  double next_sample = 0.0;          // s, time of the next series row
-  double speed = 0.0;                // m/s, the CFL speed after the last step
-  double released = 0.0;             // m^2 per unit width through the gate
-  double outflow = 0.0;              // m^2 per unit width out through outflow ends
-  double initial_volume = 0.0;       // m^3 in the channel at t = 0 (the mass balance)
+  long long next_output = 0;    // index of the next snapshot time
+  double next_sample = 0.0;     // s, time of the next series row
+  double speed = 0.0;           // m/s, the CFL speed after the last step
+  double released = 0.0;        // m^2 per unit width through the gate
+  double outflow = 0.0;         // m^2 per unit width out through outflow ends
+  double initial_volume = 0.0;  // m^3 in the channel at t = 0 (the mass balance)
   Events events;
-  Eigen::ArrayXd h, m, u;            // the padded state, ghosts included
-  Eigen::ArrayXXd tracers;           // (material, cell) depth shares; empty without materials
-  Eigen::ArrayXXd isochrons;         // m, (material, cell) the deposit surfaces taken so far (0 rows not taken)
-  Eigen::ArrayXd isochron_time;      // s, (material) when each was taken, NaN if not yet
+  Eigen::ArrayXd h, m, u;        // the padded state, ghosts included
+  Eigen::ArrayXXd tracers;       // (material, cell) depth shares; empty without materials
+  Eigen::ArrayXXd isochrons;     // m, (material, cell) the deposit surfaces taken so far (0 rows not taken)
+  Eigen::ArrayXd isochron_time;  // s, (material) when each was taken, NaN if not yet
 };
 
 /// A checkpoint file: the result so far and the state to continue from.

@@ -42,12 +42,12 @@ inline EarthPressureCoefficients savage_hutter_k(double phi, double delta) {
 /// struct, built from a scenario by chute::physics_of) and the point-wise physics of eq. (1) that
 /// the scheme's vectorised loops call. What depends on the friction law takes it as a policy type.
 struct SavageHutter {
-  double k_active = 1.0;    // earth pressure coefficient where the flow extends (du/dx > 0)
-  double k_passive = 1.0;   // where it compresses or is at rest (du/dx <= 0)
-  double g_normal = 9.81;   // m/s^2, g cos(zeta): scales the pressure, beta = K g cos(zeta)
-  double g_along = 0.0;     // m/s^2, g sin(zeta) (zero when net driving is switched off)
-  double friction = 0.0;    // m/s^2, g cos(zeta) tan(delta): bound of the Coulomb bed friction
-  double h_dry = 1e-6;      // m, below this depth a cell is dry and u := 0 (numerics.dry_ratio x H)
+  double k_active = 1.0;                 // earth pressure coefficient where the flow extends (du/dx > 0)
+  double k_passive = 1.0;                // where it compresses or is at rest (du/dx <= 0)
+  double g_normal = 9.81;                // m/s^2, g cos(zeta): scales the pressure, beta = K g cos(zeta)
+  double g_along = 0.0;                  // m/s^2, g sin(zeta) (zero when net driving is switched off)
+  double friction = 0.0;                 // m/s^2, g cos(zeta) tan(delta): bound of the Coulomb bed friction
+  double h_dry = 1e-6;                   // m, below this depth a cell is dry and u := 0 (numerics.dry_ratio x H)
   KSwitch k_switch = KSwitch::monotone;  // how a control volume is judged to extend (K active)
 
   /// The velocity rise across [x_j, x_j+1] that the K rule judges: u_j+1 - u_j between wet cells;
@@ -63,10 +63,10 @@ struct SavageHutter {
   /// Whether the control volume [x_j, x_j+1] extends (K active) or compresses, is uniform or at rest
   /// (K passive), from the velocity rises across it, d = u_j+1 - u_j, and across its two
   /// neighbours, d_left = u_j - u_j-1 and d_right = u_j+2 - u_j+1, each as `rise` says (Savage &
-  /// Hutter 1989: K_act where du/dx > 0). `sign`: d > 0. `monotone`: the velocity rises across the control volume and across
-  /// both neighbours, an extension resolved over three cells; a rise next to a fall, the grid-scale
-  /// velocity noise of a settling heap, is not extension. No threshold: the rule is scale-free and
-  /// extension at any strain rate stays active (docs/physics.md, "Which K").
+  /// Hutter 1989: K_act where du/dx > 0). `sign`: d > 0. `monotone`: the velocity rises across the control volume and
+  /// across both neighbours, an extension resolved over three cells; a rise next to a fall, the grid-scale velocity
+  /// noise of a settling heap, is not extension. No threshold: the rule is scale-free and extension at any strain rate
+  /// stays active (docs/physics.md, "Which K").
   bool extends(double d_left, double d, double d_right) const {
     const bool resolved = (d_left > 0.0) & (d_right > 0.0), plain = k_switch == KSwitch::sign;
     return (d > 0.0) & (resolved | plain);
@@ -122,9 +122,7 @@ struct SavageHutter {
   struct Flux {
     double mass, momentum;
   };
-  Flux flux(double h, double m, bool extending) const {
-    return {m, m * velocity(h, m) + pressure(extending, h)};
-  }
+  Flux flux(double h, double m, bool extending) const { return {m, m * velocity(h, m) + pressure(extending, h)}; }
 
   /// The Jacobian df/dw = [[0, 1], [beta h - u^2, 2u]] of eq. (1)'s flux times a difference
   /// (dh, dm): the predictor's half step w - (lambda/2) A(w) dw (Nessyahu & Tadmor 1990).
@@ -164,7 +162,7 @@ struct SavageHutter {
     const double rise = h_next - h_j;
     const double lo = g_along - std::max(act * rise, pass * rise), hi = g_along - std::min(act * rise, pass * rise);
     const double least = lo > 0.0 ? lo : hi < 0.0 ? -hi : 0.0;  // smallest |driving force| over the range
-    const double stoppable = (yield - least) * dt;                // m/s friction can take beyond it
+    const double stoppable = (yield - least) * dt;              // m/s friction can take beyond it
     const bool stops_here = std::abs(m_j) <= stoppable * h_j, stops_next = std::abs(m_next) <= stoppable * h_next;
     const bool stops = stops_here & stops_next;
     const bool rest = (m_j == 0.0) & (m_next == 0.0), dry = (h_j <= h_dry) & (h_next <= h_dry);

@@ -41,10 +41,10 @@ enum class EarthPressure { savage_hutter, hydrostatic, fixed };
 
 struct PhysicsOptions {
   EarthPressure earth_pressure = EarthPressure::savage_hutter;
-  double fixed_k = 1.0;    // used when earth_pressure == fixed
+  double fixed_k = 1.0;  // used when earth_pressure == fixed
   Friction friction = Friction::coulomb;
-  bool net_driving = true;  // false: the paper's "s = 0" (no along-slope gravity, no friction)
-  double gravity = 9.81;    // m/s^2
+  bool net_driving = true;               // false: the paper's "s = 0" (no along-slope gravity, no friction)
+  double gravity = 9.81;                 // m/s^2
   KSwitch k_switch = KSwitch::monotone;  // monotone: K active where u rises across the cell and a neighbour
 };
 
@@ -53,14 +53,14 @@ enum class InitialKind { dry, dam_break, block };
 struct InitialState {
   InitialKind kind = InitialKind::dry;
   // dam-break: depth_left for x < position, depth_right for x >= position, uniform velocity
-  double position = 1.0;      // m
-  double depth_left = 0.0;    // m
-  double depth_right = 0.0;   // m
+  double position = 1.0;     // m
+  double depth_left = 0.0;   // m
+  double depth_right = 0.0;  // m
   // block: depth on [from, to), dry elsewhere
-  double from = 0.0;          // m
-  double to = 0.0;            // m
-  double depth = 0.0;         // m
-  double velocity = 0.0;      // m/s, dam-break and block
+  double from = 0.0;      // m
+  double to = 0.0;        // m
+  double depth = 0.0;     // m
+  double velocity = 0.0;  // m/s, dam-break and block
 };
 
 /// One row of a silo hydrograph: from time t on, the gate delivers depth h at velocity u.
@@ -88,9 +88,9 @@ enum class InflowModel { flux, state, reservoir };
 
 struct Inflow {
   InflowModel model = InflowModel::state;
-  double depth = 0.06;     // m, h_s
-  double velocity = 0.37;  // m/s, u_s
-  double volume = 15.0;    // litres through the channel width; the gate closes when it has entered
+  double depth = 0.06;                      // m, h_s
+  double velocity = 0.37;                   // m/s, u_s
+  double volume = 15.0;                     // litres through the channel width; the gate closes when it has entered
   std::vector<HydrographPoint> hydrograph;  // optional; if non-empty it replaces depth/velocity
   std::vector<MaterialRelease> materials;   // optional; released in order, volumes summing to `volume`
   double silo_height = 0.0;  // m, reservoir: material height in the silo; 0: h_s + u_s^2 / (2 g cos(zeta))
@@ -104,23 +104,23 @@ struct Boundaries {
 };
 
 struct Numerics {
-  int cells = 2000;                  // cells on [0, length]
-  std::string limiter = "minmod";    // minmod | woodward | superbee | vanleer
-  double cfl = 0.45;                 // Courant number, <= 0.5
-  double dry_ratio = 1e-5;           // a cell thinner than dry_ratio x depth_scale is dry: u := 0
-  double min_time_step = 1e-10;      // s, a CFL step shorter than this stops the run as a fault
-  double mass_tolerance = 1e-9;      // relative drift of the mass balance that stops the run as a fault
+  int cells = 2000;                // cells on [0, length]
+  std::string limiter = "minmod";  // minmod | woodward | superbee | vanleer
+  double cfl = 0.45;               // Courant number, <= 0.5
+  double dry_ratio = 1e-5;         // a cell thinner than dry_ratio x depth_scale is dry: u := 0
+  double min_time_step = 1e-10;    // s, a CFL step shorter than this stops the run as a fault
+  double mass_tolerance = 1e-9;    // relative drift of the mass balance that stops the run as a fault
 };
 
 struct Output {
-  double t_end = 10.0;                // s
-  std::vector<double> times;          // s, listed snapshot times, strictly increasing in [0, t_end]
-  double series_interval = 0.005;     // s, spacing of rows in the series group; 0 = every step
-  double front_ratio = 0.01;          // a cell deeper than front_ratio x depth_scale is reached by the flow
-  double rest_froude = 1e-3;          // at rest: |u| <= rest_froude sqrt(g depth_scale) ...
-  double rest_ratio = 1e-4;           // ... in every cell deeper than rest_ratio x depth_scale (stop_time)
-  double checkpoint_interval = 0.0;   // s of wall-clock time between checkpoints; 0 = none
-  long long checkpoint_steps = 0;     // time steps between checkpoints; 0 = none
+  double t_end = 10.0;               // s
+  std::vector<double> times;         // s, listed snapshot times, strictly increasing in [0, t_end]
+  double series_interval = 0.005;    // s, spacing of rows in the series group; 0 = every step
+  double front_ratio = 0.01;         // a cell deeper than front_ratio x depth_scale is reached by the flow
+  double rest_froude = 1e-3;         // at rest: |u| <= rest_froude sqrt(g depth_scale) ...
+  double rest_ratio = 1e-4;          // ... in every cell deeper than rest_ratio x depth_scale (stop_time)
+  double checkpoint_interval = 0.0;  // s of wall-clock time between checkpoints; 0 = none
+  long long checkpoint_steps = 0;    // time steps between checkpoints; 0 = none
   // snapshot_times() adds to the listed times:
   bool paper_times = false;  // the paper's panel times up to t_end (TOML: times = "paper", a scenario
                              // file's default); a Scenario built in C++ lists its own
@@ -188,14 +188,14 @@ inline SavageHutter physics_of(const Scenario& s, double scale) {
   p.g_normal = g * std::cos(zeta);
   if (s.physics.net_driving) {
     p.g_along = g * std::sin(zeta);
-    if (s.physics.friction == Friction::coulomb) p.friction = g * std::cos(zeta) * std::tan(radians(s.material.bed_friction));
+    if (s.physics.friction == Friction::coulomb)
+      p.friction = g * std::cos(zeta) * std::tan(radians(s.material.bed_friction));
   }
   p.h_dry = s.numerics.dry_ratio * scale;
   p.k_switch = s.physics.k_switch;
   return p;
 }
 inline SavageHutter physics_of(const Scenario& s) { return physics_of(s, depth_scale(s)); }
-
 
 /// The paper's panels (Figs. 3 to 10): panel 2 at 1.00 s, one panel every 0.2655 s; its Figs. 3 and 9 show
 /// panels 1 to 22 (0.73 to 6.31 s). The one statement of them: Python's chute.plot takes them from here.

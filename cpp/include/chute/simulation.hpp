@@ -39,20 +39,23 @@ inline std::string time_text(double t) {
 class Simulation {
  public:
   explicit Simulation(const Scenario& s) : Simulation(s, initial_state(s)) {}
-  Simulation(const Scenario& s, State initial) : Simulation(s, std::move(initial), depth_scale(s, initial.depth().maxCoeff())) {}
+  Simulation(const Scenario& s, State initial)
+      : Simulation(s, std::move(initial), depth_scale(s, initial.depth().maxCoeff())) {}
 
   /// Continues a run of scenario s from a checkpoint; std::invalid_argument if it does not fit s.
   Simulation(const Scenario& s, const ResumeState& r) : Simulation(s) {
     const Eigen::Index padded = state_.h.size();
     if (r.h.size() != padded || r.m.size() != padded || r.u.size() != padded)
-      throw std::invalid_argument("the checkpoint's state has " + std::to_string(r.h.size()) + " values, the scenario needs " +
-                                  std::to_string(padded) + " (numerics.cells + 6 ghosts)");
+      throw std::invalid_argument("the checkpoint's state has " + std::to_string(r.h.size()) +
+                                  " values, the scenario needs " + std::to_string(padded) +
+                                  " (numerics.cells + 6 ghosts)");
     if (r.tracers.rows() != tracers_.count() || (tracers_.active() && r.tracers.cols() != state_.cells))
       throw std::invalid_argument("the checkpoint's material tracers do not fit the scenario's inflow.materials");
     if (r.isochrons.rows() != isochrons_.count() || r.isochron_time.size() != isochrons_.count() ||
         (isochrons_.active() && r.isochrons.cols() != state_.cells))
-      throw std::invalid_argument("the checkpoint's isochrons do not fit the scenario's inflow.materials (a checkpoint "
-                                  "of a build without isochrons cannot be continued)");
+      throw std::invalid_argument(
+          "the checkpoint's isochrons do not fit the scenario's inflow.materials (a checkpoint "
+          "of a build without isochrons cannot be continued)");
     if (!(r.time >= 0.0 && r.time <= s.output.t_end) || r.steps < 0 || r.next_output < 0)
       throw std::invalid_argument("the checkpoint's time or step count is out of range");
     state_.h = r.h, state_.m = r.m, state_.u = r.u;
@@ -69,8 +72,21 @@ class Simulation {
 
   /// The state to continue from after the last step (or before the first).
   ResumeState resume_state() const {
-    ResumeState r{t_, steps_, static_cast<long long>(next_output_), next_sample_, speed_, gate_.released(), outflow_,
-                  initial_volume_, events_, state_.h, state_.m, state_.u, {}, {}, {}};
+    ResumeState r{t_,
+                  steps_,
+                  static_cast<long long>(next_output_),
+                  next_sample_,
+                  speed_,
+                  gate_.released(),
+                  outflow_,
+                  initial_volume_,
+                  events_,
+                  state_.h,
+                  state_.m,
+                  state_.u,
+                  {},
+                  {},
+                  {}};
     if (tracers_.active()) r.tracers = tracers_.depths();
     if (isochrons_.active()) r.isochrons = isochrons_.surfaces(), r.isochron_time = isochrons_.taken_times();
     return r;
@@ -107,9 +123,10 @@ class Simulation {
  private:
   Simulation(const Scenario& s, State&& initial, double scale)
       : scenario_(s), scale_(scale), physics_(physics_of(s, scale)), state_(std::move(initial)),
-        gate_(s.inflow, s.channel.width, physics_.g_normal),
-        gauge_{s.channel.width, s.output.front_ratio * scale, s.material.density, physics_.k_passive * physics_.g_normal,
-               s.boundary.downstream == BoundaryKind::wall},
+        gate_(s.inflow, s.channel.width, physics_.g_normal), gauge_{s.channel.width, s.output.front_ratio * scale,
+                                                                    s.material.density,
+                                                                    physics_.k_passive * physics_.g_normal,
+                                                                    s.boundary.downstream == BoundaryKind::wall},
         tracers_(release_volumes(s), s.numerics.cells),
         isochrons_(release_volumes(s), s.numerics.cells, gauge_.front_depth, gauge_.beta),
         initial_volume_(diagnose(state_, gauge_).volume) {}
@@ -145,7 +162,8 @@ class Simulation {
     const double width = scenario_.channel.width;
     const Diagnostics d = diagnose(state_, gauge_);
     const bool gate_open = scenario_.boundary.upstream == BoundaryKind::inflow && gate_.open();
-    const bool at_rest = !gate_open && !(fastest_deeper_than(state_, scenario_.output.rest_ratio * scale_) > rest_speed());
+    const bool at_rest =
+        !gate_open && !(fastest_deeper_than(state_, scenario_.output.rest_ratio * scale_) > rest_speed());
     if (!at_rest)
       events_.stop_time = undefined;
     else if (std::isnan(events_.stop_time))
@@ -162,9 +180,10 @@ class Simulation {
     const double scale = std::max({initial_volume_ + row.released, volume, 0.0});
     const double drift = scale > 0.0 ? std::abs(volume - expected) / scale : 0.0;
     if (!(drift <= scenario_.numerics.mass_tolerance))
-      throw NumericalError(fault("the mass balance drifted by " + number(drift) + " (relative) past numerics.mass_tolerance = " +
-                                 number(scenario_.numerics.mass_tolerance) + ": " + number(volume) + " m^3 in the channel, " +
-                                 number(expected) + " m^3 expected (initial + released - outflow)"));
+      throw NumericalError(
+          fault("the mass balance drifted by " + number(drift) + " (relative) past numerics.mass_tolerance = " +
+                number(scenario_.numerics.mass_tolerance) + ": " + number(volume) + " m^3 in the channel, " +
+                number(expected) + " m^3 expected (initial + released - outflow)"));
   }
 
   template <class Scheme, class Observer>
@@ -181,7 +200,8 @@ class Simulation {
     }
     const double dx = state_.dx;
     while (next_output_ < times.size()) {
-      if (steps_ == std::numeric_limits<long long>::max()) throw NumericalError(fault("the step count cannot grow further"));
+      if (steps_ == std::numeric_limits<long long>::max())
+        throw NumericalError(fault("the step count cannot grow further"));
       const double target = times[next_output_];
       // the CFL speed includes the gate's state, which enters through the ghost cells
       const double speed = std::max(speed_, gate_speed());
@@ -224,9 +244,7 @@ class Simulation {
     return "numerical fault at t = " + time_text(t_) + " s (step " + std::to_string(steps_) + "): " + what;
   }
 
-  std::string cell(int j) const {
-    return "cell " + std::to_string(j) + " (x = " + number(state_.centre(j)) + " m)";
-  }
+  std::string cell(int j) const { return "cell " + std::to_string(j) + " (x = " + number(state_.centre(j)) + " m)"; }
 
   /// The first cell whose depth or velocity is NaN or infinite.
   std::string non_finite() const {
@@ -277,8 +295,8 @@ class Simulation {
   SiloGate gate_;
   Gauge gauge_;
   Events events_;
-  MaterialTracers tracers_;  // inactive unless inflow.materials is given
-  Isochrons isochrons_;      // the deposit layers; inactive unless inflow.materials is given
+  MaterialTracers tracers_;      // inactive unless inflow.materials is given
+  Isochrons isochrons_;          // the deposit layers; inactive unless inflow.materials is given
   double initial_volume_ = 0.0;  // m^3
   double t_ = 0.0;
   long long steps_ = 0;
@@ -286,7 +304,7 @@ class Simulation {
   double next_sample_ = 0.0;     // s
   double speed_ = 0.0;           // m/s, CFL speed of the current state
   bool started_ = false;         // the t = 0 outputs are done
-  double outflow_ = 0.0;  // m^2 (per unit width) that left through outflow ends
+  double outflow_ = 0.0;         // m^2 (per unit width) that left through outflow ends
 };
 
 }  // namespace chute

@@ -10,10 +10,10 @@ struct State {
   static constexpr int ghosts = 3;  // the NOC stencil reaches three cells beyond a boundary
 
   int cells = 0;
-  double dx = 0.0;      // m
-  Eigen::ArrayXd h;     // m, padded: index ghosts + j is cell j
-  Eigen::ArrayXd m;     // m^2/s
-  Eigen::ArrayXd u;     // m/s, desingularised m/h, kept consistent with h and m
+  double dx = 0.0;   // m
+  Eigen::ArrayXd h;  // m, padded: index ghosts + j is cell j
+  Eigen::ArrayXd m;  // m^2/s
+  Eigen::ArrayXd u;  // m/s, desingularised m/h, kept consistent with h and m
 
   State() = default;
   State(int n, double cell_width)

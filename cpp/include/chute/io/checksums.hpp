@@ -43,7 +43,9 @@ class Digest {
   }
   Digest& reals(const std::vector<double>& v) { return reals(v.data(), v.size()); }
   Digest& reals(const Eigen::ArrayXd& v) { return reals(v.data(), std::size_t(v.size())); }
-  Digest& reals(const Eigen::ArrayXXd& a) { return word(std::uint64_t(a.rows())).reals(a.data(), std::size_t(a.size())); }
+  Digest& reals(const Eigen::ArrayXXd& a) {
+    return word(std::uint64_t(a.rows())).reals(a.data(), std::size_t(a.size()));
+  }
   Digest& text(const std::string& s) {  // the length, then the bytes eight to a word
     word(s.size());
     for (std::size_t i = 0; i < s.size(); i += 8) {
@@ -71,7 +73,9 @@ struct Checksum {
 /// attribute 'checksums'; read_contents computes it again from what it read and compares.
 inline std::vector<Checksum> contents_checksums(const Result& r) {
   std::vector<Checksum> out;
-  const auto item = [&](const char* kind, std::string path, const Digest& d) { out.push_back({kind, std::move(path), d.value()}); };
+  const auto item = [&](const char* kind, std::string path, const Digest& d) {
+    out.push_back({kind, std::move(path), d.value()});
+  };
   item("dataset", "x", Digest().reals(r.x));
   item("dataset", "time", Digest().reals(r.time));
   item("dataset", "h", Digest().reals(r.h));
@@ -87,7 +91,8 @@ inline std::vector<Checksum> contents_checksums(const Result& r) {
       item("dataset", "isochron_time", Digest().reals(r.isochron_time));
     }
   }
-  for (const auto& c : series_quantities) item("dataset", std::string("series/") + c.name, Digest().reals(r.series.*c.column));
+  for (const auto& c : series_quantities)
+    item("dataset", std::string("series/") + c.name, Digest().reals(r.series.*c.column));
   item("attribute", "scenario", Digest().text(r.scenario_toml));
   item("attribute", "message", Digest().text(r.message));
   item("attribute", "steps", Digest().word(std::uint64_t(r.steps)));
@@ -101,7 +106,9 @@ inline std::vector<Checksum> contents_checksums(const Result& r) {
 /// The same for the resume group (its attribute 'checksums').
 inline std::vector<Checksum> resume_checksums(const ResumeState& s) {
   std::vector<Checksum> out;
-  const auto item = [&](const char* kind, std::string path, const Digest& d) { out.push_back({kind, std::move(path), d.value()}); };
+  const auto item = [&](const char* kind, std::string path, const Digest& d) {
+    out.push_back({kind, std::move(path), d.value()});
+  };
   for (const auto& [name, member] : resume_reals()) item("attribute", name, Digest().real(s.*member));
   for (const auto& [name, member] : resume_counts()) item("attribute", name, Digest().word(std::uint64_t(s.*member)));
   for (const auto& e : event_quantities) item("attribute", e.name, Digest().real(s.events.*e.member));

@@ -39,9 +39,9 @@ constexpr const char* checkpoint_mark = "checkpoint";
 /// The scalars of the resume group: float64 members, then the int64 ones.
 inline const std::vector<std::pair<const char*, double ResumeState::*>>& resume_reals() {
   static const std::vector<std::pair<const char*, double ResumeState::*>> attrs = {
-      {"time", &ResumeState::time},         {"next_sample", &ResumeState::next_sample},
-      {"speed", &ResumeState::speed},       {"released", &ResumeState::released},
-      {"outflow", &ResumeState::outflow},   {"initial_volume", &ResumeState::initial_volume}};
+      {"time", &ResumeState::time},       {"next_sample", &ResumeState::next_sample},
+      {"speed", &ResumeState::speed},     {"released", &ResumeState::released},
+      {"outflow", &ResumeState::outflow}, {"initial_volume", &ResumeState::initial_volume}};
   return attrs;
 }
 inline const std::vector<std::pair<const char*, long long ResumeState::*>>& resume_counts() {

@@ -121,8 +121,9 @@ inline std::string why_not_writable(const std::string& path, bool probe) {
   struct stat st {};
   if (::lstat(path.c_str(), &st) == 0) {
     if (!S_ISREG(st.st_mode))
-      return std::string("it is ") + kind_of(st.st_mode) + ", not a regular file (allowed: a new file, or a regular "
-                                                            "file to replace)";
+      return std::string("it is ") + kind_of(st.st_mode) +
+             ", not a regular file (allowed: a new file, or a regular "
+             "file to replace)";
     if (::access(path.c_str(), W_OK) != 0 || (st.st_mode & (S_IWUSR | S_IWGRP | S_IWOTH)) == 0)
       return "it is read-only";
   } else if (errno == ENAMETOOLONG) {
@@ -177,9 +178,9 @@ constexpr int crash_signals[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT};
 
 /// How work done in a child process ended.
 struct ChildOutcome {
-  bool ran = false;  // false: no child could be made, the work was not done
-  std::string text;  // what the child sent
-  int signal = 0;    // the signal that ended the child, or 0
+  bool ran = false;        // false: no child could be made, the work was not done
+  std::string text;        // what the child sent
+  int signal = 0;          // the signal that ended the child, or 0
   bool timed_out = false;  // killed after `seconds`
 };
 
@@ -225,7 +226,8 @@ inline ChildOutcome in_child(const std::function<void(int)>& work, double second
   std::vector<char> buf(std::size_t(1) << 16);
   for (;;) {  // until the child closes the pipe (it ended), or the deadline
     if (seconds > 0) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+      const auto left =
+          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
       if (left.count() <= 0) {
         out.timed_out = true;
         ::kill(pid, SIGKILL);

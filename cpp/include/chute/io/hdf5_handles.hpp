@@ -18,10 +18,13 @@ namespace chute::h5detail {
 /// ("No space left on device") rather than HDF5's report of the call.
 inline std::string stack_text() {
   std::vector<std::string> msgs;
-  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, [](unsigned, const H5E_error2_t* e, void* out) -> herr_t {
-    if (e->desc && *e->desc) static_cast<std::vector<std::string>*>(out)->push_back(e->desc);
-    return 0;
-  }, &msgs);
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_DOWNWARD,
+      [](unsigned, const H5E_error2_t* e, void* out) -> herr_t {
+        if (e->desc && *e->desc) static_cast<std::vector<std::string>*>(out)->push_back(e->desc);
+        return 0;
+      },
+      &msgs);
   if (msgs.empty()) return "";
   std::string outer = msgs.front(), inner = msgs.back();
   const std::string tag = "error message = '";

@@ -67,8 +67,8 @@ inline std::string get_string(hid_t obj, const char* name) {
     return s;
   }
   const std::size_t size = H5Tget_size(ftype);
-  if (size == 0 || size > (std::size_t(1) << 30)) throw std::runtime_error(what + ": a fixed length of " +
-                                                                          std::to_string(size) + " bytes");
+  if (size == 0 || size > (std::size_t(1) << 30))
+    throw std::runtime_error(what + ": a fixed length of " + std::to_string(size) + " bytes");
   std::string s(size, '\0');
   check(H5Aread(a, mtype, s.data()), what);
   s.resize(std::strlen(s.c_str()));  // fixed-length strings may be NUL-padded
@@ -117,15 +117,15 @@ inline std::vector<double> get_dataset(hid_t loc, const std::string& path, const
   if (H5Tget_class(type) != H5T_FLOAT && H5Tget_class(type) != H5T_INTEGER)
     throw std::runtime_error("dataset '" + path + "' is not numeric");
   if (H5Sget_simple_extent_ndims(space) != rank)
-    throw std::runtime_error("dataset '" + path + "' has rank " +
-                             std::to_string(H5Sget_simple_extent_ndims(space)) + ", expected " +
-                             std::to_string(rank));
+    throw std::runtime_error("dataset '" + path + "' has rank " + std::to_string(H5Sget_simple_extent_ndims(space)) +
+                             ", expected " + std::to_string(rank));
   dims.assign(std::size_t(rank), 0);
   check(H5Sget_simple_extent_dims(space, dims.data(), nullptr), what);
   std::vector<double> v(fitting_points(space, path, what));
   if (!v.empty() && H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0) {
     if (stack_text().find("Fletcher32") != std::string::npos)
-      throw std::runtime_error("dataset '" + path + "' does not match its checksum (HDF5's Fletcher-32 filter): the file "
+      throw std::runtime_error("dataset '" + path +
+                               "' does not match its checksum (HDF5's Fletcher-32 filter): the file "
                                "is damaged");
     fail(what);
   }
@@ -186,7 +186,8 @@ inline void verify_checksums(hid_t g, const std::vector<Checksum>& read, bool re
     if (it->digest != c.digest) throw std::runtime_error(c.name() + " does not match its checksum" + changed);
   }
   for (const Checksum& c : stored)
-    if (find(read, c) == read.end()) throw std::runtime_error(c.name() + " is missing (the file's checksums list it)" + changed);
+    if (find(read, c) == read.end())
+      throw std::runtime_error(c.name() + " is missing (the file's checksums list it)" + changed);
 }
 
 /// The scenario a file holds; "the scenario it holds is not valid: ..." if it does not parse.
@@ -221,8 +222,8 @@ inline void check_contents(const Result& r, const Scenario& s) {
   std::vector<std::string> names;
   for (const auto& m : s.inflow.materials) names.push_back(m.name);
   if (r.materials != names)
-    refuse("dataset 'material' does not hold its scenario's inflow.materials names (" + std::to_string(r.materials.size()) +
-           " names, the scenario has " + std::to_string(names.size()) + ")");
+    refuse("dataset 'material' does not hold its scenario's inflow.materials names (" +
+           std::to_string(r.materials.size()) + " names, the scenario has " + std::to_string(names.size()) + ")");
   const std::vector<double> times = snapshot_times(s.output);
   if (r.time.size() > times.size())
     refuse("dataset 'time' has " + std::to_string(r.time.size()) + " snapshots, its scenario " +
@@ -234,8 +235,8 @@ inline void check_contents(const Result& r, const Scenario& s) {
   for (Eigen::Index i = 0; i < r.h.rows(); ++i)
     for (Eigen::Index j = 0; j < r.h.cols(); ++j) {
       if (!(std::isfinite(r.h(i, j)) && r.h(i, j) >= 0.0))
-        refuse(stated("dataset", "h", r.h(i, j)) + " m in snapshot " + std::to_string(i) + ", cell " + std::to_string(j) +
-               ": allowed finite depths >= 0");
+        refuse(stated("dataset", "h", r.h(i, j)) + " m in snapshot " + std::to_string(i) + ", cell " +
+               std::to_string(j) + ": allowed finite depths >= 0");
       if (!std::isfinite(r.u(i, j)))
         refuse(stated("dataset", "u", r.u(i, j)) + " m/s in snapshot " + std::to_string(i) + ", cell " +
                std::to_string(j) + ": allowed finite velocities");
@@ -264,7 +265,8 @@ inline void check_contents(const Result& r, const Scenario& s) {
       refuse(stated("attribute", e.name, v) + " " + e.units + ": allowed NaN (it did not happen) or " +
              (time ? "0 <= t <= output.t_end = " + number(s.output.t_end) : std::string("a finite value")));
   }
-  if (r.provenance.restarts < 0) refuse("attribute 'restarts' = " + std::to_string(r.provenance.restarts) + ": allowed >= 0");
+  if (r.provenance.restarts < 0)
+    refuse("attribute 'restarts' = " + std::to_string(r.provenance.restarts) + ": allowed >= 0");
 }
 
 inline Result read_contents(hid_t file) {
@@ -316,8 +318,7 @@ inline Result read_contents(hid_t file) {
   if (H5Aexists(file, "restarts") > 0) r.provenance.restarts = get_int(file, "restarts");
   std::vector<Checksum> items = contents_checksums(r);
   for (const auto& column : stored_as) {  // (path now, path in the file)
-    const auto it =
-        std::find_if(items.begin(), items.end(), [&](const Checksum& c) { return c.path == column.first; });
+    const auto it = std::find_if(items.begin(), items.end(), [&](const Checksum& c) { return c.path == column.first; });
     if (column.second.empty())
       items.erase(it);
     else
@@ -360,8 +361,8 @@ inline void check_resume(const ResumeState& st, const Result& r, const Scenario&
   const auto refuse = [](const std::string& why) { throw std::runtime_error(why); };
   const Output& out = s.output;
   if (st.steps != r.steps)
-    refuse("attribute 'steps' = " + std::to_string(st.steps) + " differs from the result's steps = " +
-           std::to_string(r.steps));
+    refuse("attribute 'steps' = " + std::to_string(st.steps) +
+           " differs from the result's steps = " + std::to_string(r.steps));
   if (st.next_output != static_cast<long long>(r.time.size()))
     refuse("attribute 'next_output' = " + std::to_string(st.next_output) + ": allowed the result's " +
            std::to_string(r.time.size()) + " snapshots");
@@ -369,21 +370,23 @@ inline void check_resume(const ResumeState& st, const Result& r, const Scenario&
   const double t = st.time, last = std::max(r.series.time.back(), r.time.empty() ? 0.0 : r.time.back());
   const bool all = std::size_t(st.next_output) == times.size();  // then the run has landed on t_end
   if (!(t >= last && (all ? t == out.t_end : t < times[std::size_t(st.next_output)])))
-    refuse(stated("attribute", "time", t) + " s: allowed from the last snapshot or series row at " + number(last) + " s " +
+    refuse(stated("attribute", "time", t) + " s: allowed from the last snapshot or series row at " + number(last) +
+           " s " +
            (all ? "to output.t_end = " + number(out.t_end) + " s"
                 : "to before the next snapshot at " + number(times[std::size_t(st.next_output)]) + " s"));
   const double interval = out.series_interval, next = st.next_sample;
   if (!(interval > 0.0 ? next > t && next <= t + interval : next == 0.0))
     refuse(stated("attribute", "next_sample", next) + " s: allowed " +
-           (interval > 0.0 ? "time < next_sample <= time + output.series_interval = " + number(t) + " + " + number(interval) + " s"
-                           : std::string("0 with output.series_interval = 0")));
+           (interval > 0.0
+                ? "time < next_sample <= time + output.series_interval = " + number(t) + " + " + number(interval) + " s"
+                : std::string("0 with output.series_interval = 0")));
   if (!(std::isfinite(st.speed) && st.speed >= 0.0))
     refuse(stated("attribute", "speed", st.speed) + " m/s: allowed a finite speed >= 0");
   for (const auto& [name, v] : {std::pair{"released", st.released}, std::pair{"outflow", st.outflow}})
     if (!std::isfinite(v)) refuse(stated("attribute", name, v) + ": allowed a finite volume");
   if (std::memcmp(&st.initial_volume, &r.series.volume.front(), sizeof(double)) != 0)
-    refuse(stated("attribute", "initial_volume", st.initial_volume) + " m3 differs from the first series row's volume " +
-           number(r.series.volume.front()) + " m3");
+    refuse(stated("attribute", "initial_volume", st.initial_volume) +
+           " m3 differs from the first series row's volume " + number(r.series.volume.front()) + " m3");
   for (const auto& e : event_quantities)
     if (std::memcmp(&(st.events.*e.member), &(r.events.*e.member), sizeof(double)) != 0)
       refuse(stated("attribute", e.name, st.events.*e.member) + " " + e.units + " differs from the result's " +
@@ -395,7 +398,8 @@ inline void check_resume(const ResumeState& st, const Result& r, const Scenario&
     if (!a->allFinite()) refuse(std::string("dataset '") + name + "' has a value that is not finite");
   for (Eigen::Index k = 0; k < st.isochron_time.size(); ++k)
     if (const double v = st.isochron_time[k]; !(std::isnan(v) || (v >= 0.0 && v <= t)))
-      refuse(stated("dataset", "isochron_time", v) + " s: allowed NaN (not taken) or 0 <= t <= time = " + number(t) + " s");
+      refuse(stated("dataset", "isochron_time", v) + " s: allowed NaN (not taken) or 0 <= t <= time = " + number(t) +
+             " s");
 }
 
 inline ResumeState read_resume(hid_t file, const Result& r) {

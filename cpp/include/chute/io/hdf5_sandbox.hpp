@@ -59,7 +59,8 @@ inline std::string write_new_file(const std::string& tmp, const Result& r, const
     write_contents(file, r);
     if (resume) write_resume(file, *resume);
     if (checkpoint)
-      put_attr(file, checkpoint_mark, std::string("a run's checkpoint: replaced as the run goes on, removed when it completes"));
+      put_attr(file, checkpoint_mark,
+               std::string("a run's checkpoint: replaced as the run goes on, removed when it completes"));
     file.close("cannot finish '" + tmp + "'");
     // on disk before it replaces anything: a crash after the rename must not leave an empty file
     const int sync = ::open(tmp.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
@@ -122,7 +123,8 @@ inline FileId write_atomically(const std::string& path, const Result& r, const R
   if (files::entry_id(tmp) != created)  // not the file written: left alone
     throw std::runtime_error("its temporary file '" + tmp + "' was moved or replaced while it was written");
   if (const std::string why = why_not(); !why.empty()) give_up(why);
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) give_up("cannot rename '" + tmp + "' onto it: " + std::strerror(errno));
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    give_up("cannot rename '" + tmp + "' onto it: " + std::strerror(errno));
   files::sync_folder(files::folder_of(path));
   return created;
 }
@@ -153,8 +155,10 @@ inline std::string why_not_checkpoint(const std::string& path) {
   const std::string allowed = " (allowed: a new file, or a checkpoint of a chute run)";
   if (kind == "checkpoint") return "";
   if (kind == "state")
-    return "it holds a run's state but is not marked as a checkpoint: the output of an interrupted run, or a checkpoint "
-           "of an older chute; continue from it with --restart, or remove it" + allowed;
+    return "it holds a run's state but is not marked as a checkpoint: the output of an interrupted run, or a "
+           "checkpoint "
+           "of an older chute; continue from it with --restart, or remove it" +
+           allowed;
   if (kind == "result") return "it is a chute result, not a checkpoint" + allowed;
   if (kind == "HDF5") return "it is another program's HDF5 file, not a chute checkpoint" + allowed;
   if (kind == "damaged") return "it is a damaged HDF5 file, not a chute checkpoint" + allowed;
@@ -217,9 +221,13 @@ inline FileRead read_in_child(const std::string& path, double seconds, bool resu
       },
       seconds);
   if (child.timed_out)
-    return {"HDF5 did not finish reading it in " + std::to_string(std::lround(seconds)) + " s; the file is damaged", "", {}, {}};
+    return {"HDF5 did not finish reading it in " + std::to_string(std::lround(seconds)) + " s; the file is damaged",
+            "",
+            {},
+            {}};
   if (child.signal != 0)
-    return {std::string("HDF5 crashed reading it (") + ::strsignal(child.signal) + "); the file is damaged", "", {}, {}};
+    return {
+        std::string("HDF5 crashed reading it (") + ::strsignal(child.signal) + "); the file is damaged", "", {}, {}};
   if (child.text.empty()) return read_here(path, resume);  // no child, or no word from it: the file reads well
   FileRead out;
   handoff::Unpacker u(child.text);

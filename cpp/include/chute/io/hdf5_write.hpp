@@ -56,12 +56,12 @@ inline void put_attr(hid_t obj, const char* name, const std::string& s) {
 }
 
 /// Write a float64 dataset of shape dims (data row-major) with units and long_name attributes.
-inline Handle put_dataset(hid_t loc, const char* name, const std::vector<hsize_t>& dims,
-                          const double* data, const char* units, const char* long_name) {
+inline Handle put_dataset(hid_t loc, const char* name, const std::vector<hsize_t>& dims, const double* data,
+                          const char* units, const char* long_name) {
   const std::string what = std::string("cannot write dataset '") + name + "'";
   Handle space(H5Screate_simple(int(dims.size()), dims.data(), nullptr), H5Sclose, what);
-  Handle d(H5Dcreate2(loc, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, checksummed(dims, 8), H5P_DEFAULT),
-           H5Dclose, what);
+  Handle d(H5Dcreate2(loc, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, checksummed(dims, 8), H5P_DEFAULT), H5Dclose,
+           what);
   if (H5Sget_simple_extent_npoints(space) > 0)
     check(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), what);
   put_attr(d, "units", std::string(units));
@@ -76,8 +76,9 @@ inline Handle put_variable(hid_t loc, const Variable& v, const std::vector<hsize
 
 inline void validate(const Result& r) {
   if (r.scenario_toml.empty())
-    throw std::runtime_error("the result carries no scenario (Result::scenario_toml, to_toml of the scenario run): "
-                             "a file without it could not be read back");
+    throw std::runtime_error(
+        "the result carries no scenario (Result::scenario_toml, to_toml of the scenario run): "
+        "a file without it could not be read back");
   const auto nt = Eigen::Index(r.time.size()), nx = r.x.size();
   if (r.h.rows() != nt || r.h.cols() != nx || r.u.rows() != nt || r.u.cols() != nx)
     throw std::runtime_error("h and u must be (snapshots, cells)");
@@ -137,8 +138,10 @@ inline void write_strata(hid_t file, const Result& r, hid_t time_scale, hid_t x_
 inline void put_raw(hid_t loc, const char* name, const std::vector<hsize_t>& dims, const double* data) {
   const std::string what = std::string("cannot write dataset 'resume/") + name + "'";
   Handle space(H5Screate_simple(int(dims.size()), dims.data(), nullptr), H5Sclose, what);
-  Handle d(H5Dcreate2(loc, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, checksummed(dims, 8), H5P_DEFAULT), H5Dclose, what);
-  if (H5Sget_simple_extent_npoints(space) > 0) check(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), what);
+  Handle d(H5Dcreate2(loc, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, checksummed(dims, 8), H5P_DEFAULT), H5Dclose,
+           what);
+  if (H5Sget_simple_extent_npoints(space) > 0)
+    check(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), what);
 }
 
 inline void write_resume(hid_t file, const ResumeState& r) {
@@ -176,8 +179,8 @@ inline void write_contents(hid_t file, const Result& r) {
 
   if (!r.materials.empty()) write_strata(file, r, t, x);
 
-  Handle g(H5Gcreate2(file, "series", H5P_DEFAULT, ordered(H5P_GROUP_CREATE), H5P_DEFAULT),
-           H5Gclose, "cannot create group 'series'");
+  Handle g(H5Gcreate2(file, "series", H5P_DEFAULT, ordered(H5P_GROUP_CREATE), H5P_DEFAULT), H5Gclose,
+           "cannot create group 'series'");
   std::vector<Handle> cols;
   for (const auto& c : series_quantities)
     cols.push_back(put_dataset(g, c.name, {ns}, (r.series.*c.column).data(), c.units, c.long_name));

@@ -59,7 +59,9 @@ inline std::string other_build(const std::string& path, const Provenance& then) 
   const Provenance now = this_build();
   if (then.git_revision == now.git_revision && then.compiler == now.compiler && then.build_type == now.build_type)
     return "";
-  const auto known = [](const std::string& s) { return s.empty() ? std::string("unknown") : s; };  // files of old versions
+  const auto known = [](const std::string& s) {
+    return s.empty() ? std::string("unknown") : s;
+  };  // files of old versions
   return path + " was computed by build " + known(then.git_revision) + " (" + known(then.compiler) + ", " +
          known(then.build_type) + "), this is " + now.git_revision + " (" + now.compiler + ", " + now.build_type +
          "): the continued run is bitwise the uninterrupted one only for the same source and flags";

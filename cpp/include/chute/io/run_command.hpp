@@ -78,15 +78,15 @@ class StopSignals {
     if (received_ == 0) received_ = sig;
   }
   static inline volatile std::sig_atomic_t received_ = 0;
-  struct sigaction before_[std::size(stopping)] {};
+  struct sigaction before_[std::size(stopping)]{};
 };
 
 /// What `run` was asked to do: the command line's arguments.
 struct RunCommand {
-  std::string scenario;    // scenario file; with restart optional, and then it must match
-  std::string output;      // -o
-  std::string restart;     // --restart: a checkpoint, or the output of an interrupted run
-  std::string checkpoint;  // --checkpoint; default OUTPUT with .checkpoint.h5
+  std::string scenario;                // scenario file; with restart optional, and then it must match
+  std::string output;                  // -o
+  std::string restart;                 // --restart: a checkpoint, or the output of an interrupted run
+  std::string checkpoint;              // --checkpoint; default OUTPUT with .checkpoint.h5
   std::vector<std::string> overrides;  // --set key=value
   bool quiet = false;                  // -q: no progress line, no summary
 };
@@ -109,11 +109,13 @@ inline std::string default_checkpoint(const std::string& output) {
 /// and other exceptions (1). A run stopped by a signal has written its output so far with the state to
 /// continue from; a signal that comes after the last step leaves the complete output and is still
 /// obeyed. The caller then ends the process by CommandEnd::signal.
-inline CommandEnd run_command(RunCommand o, const std::string& prefix, const std::function<void(const std::string&)>& print) {
+inline CommandEnd run_command(RunCommand o, const std::string& prefix,
+                              const std::function<void(const std::string&)>& print) {
   if (o.scenario.empty() && o.restart.empty()) throw UsageError("give a scenario file or --restart CHECKPOINT");
   if (o.output.empty()) throw UsageError("-o/--output: the file name is empty");
   if (!o.restart.empty() && !o.overrides.empty())
-    throw ScenarioError("--set " + o.overrides.front() + ": not allowed with --restart, which continues the "
+    throw ScenarioError("--set " + o.overrides.front() +
+                        ": not allowed with --restart, which continues the "
                         "checkpoint's scenario unchanged");
   if (o.checkpoint.empty()) o.checkpoint = default_checkpoint(o.output);
   if (files::same_file(o.checkpoint, o.output))

@@ -240,7 +240,7 @@ struct KeySpec {
   std::function<void(Scenario&, const toml::node&, const std::string& where)> read;  // type checks, conversion
   std::function<std::string(const Scenario&)> write;                                 // the value as TOML text
   std::function<void(const Scenario&, const std::string& where)> check;              // this key's value checks
-  std::string allowed;  // the values allowed, as text
+  std::string allowed;                                                               // the values allowed, as text
   Doc doc;
   std::string key() const { return section + "." + name; }
 };
@@ -295,18 +295,21 @@ template <class Get>
 KeySpec real(const std::string& section, const std::string& name, Get get, Range range, Doc doc) {
   const std::string key = section + "." + name, unit = doc.unit;
   const bool unbounded = !(range.lo > -inf) && !(range.hi < inf);  // its range is another key's: say that alone
-  return {section, name,
+  return {section,
+          name,
           [=](Scenario& s, const toml::node& n, const std::string& where) { get(s) = read_number(n, where, key); },
           [=](const Scenario& s) { return toml_float(get(s)); },
           [=](const Scenario& s, const std::string& where) { check_number(where, key, get(s), range, unit); },
-          unbounded && !doc.also_allowed.empty() ? doc.also_allowed : allowed_text(range.allowed(name), doc), doc};
+          unbounded && !doc.also_allowed.empty() ? doc.also_allowed : allowed_text(range.allowed(name), doc),
+          doc};
 }
 
 /// An integer count: `range` bounds it (as a double, for the message).
 template <class Get>
 KeySpec integer(const std::string& section, const std::string& name, Get get, Range range, Doc doc) {
   const std::string key = section + "." + name;
-  return {section, name,
+  return {section,
+          name,
           [=](Scenario& s, const toml::node& n, const std::string& where) {
             if (!n.is_integer()) wrong_type(where, key, "an integer", n);
             get(s) = n.as_integer()->get();
@@ -314,21 +317,26 @@ KeySpec integer(const std::string& section, const std::string& name, Get get, Ra
           [=](const Scenario& s) { return std::to_string(get(s)); },
           [=](const Scenario& s, const std::string& where) {
             if (!range.contains(double(get(s))))
-              fail(where, key + " = " + std::to_string(get(s)) + " is out of range: allowed " + range.allowed(leaf(key)));
+              fail(where,
+                   key + " = " + std::to_string(get(s)) + " is out of range: allowed " + range.allowed(leaf(key)));
           },
-          allowed_text("integer " + range.allowed(name), doc), doc};
+          allowed_text("integer " + range.allowed(name), doc),
+          doc};
 }
 
 template <class Get>
 KeySpec boolean(const std::string& section, const std::string& name, Get get, Doc doc) {
   const std::string key = section + "." + name;
-  return {section, name,
+  return {section,
+          name,
           [=](Scenario& s, const toml::node& n, const std::string& where) {
             if (!n.is_boolean()) wrong_type(where, key, "true or false", n);
             get(s) = n.as_boolean()->get();
           },
           [=](const Scenario& s) { return std::string(get(s) ? "true" : "false"); },
-          [](const Scenario&, const std::string&) {}, allowed_text("true, false", doc), doc};
+          [](const Scenario&, const std::string&) {},
+          allowed_text("true, false", doc),
+          doc};
 }
 
 /// An enum written as one of its names; `allowed` restricts the names (default: all).
@@ -339,7 +347,8 @@ KeySpec choice(const std::string& section, const std::string& name, Get get, con
   if (allowed.empty())
     for (const auto& entry : names(E{})) allowed.push_back(entry.first);
   const std::string key = section + "." + name;
-  return {section, name,
+  return {section,
+          name,
           [=](Scenario& s, const toml::node& n, const std::string& where) {
             const std::string& value = read_string(n, where, key);
             if (std::find(allowed.begin(), allowed.end(), value) == allowed.end())
@@ -353,14 +362,16 @@ KeySpec choice(const std::string& section, const std::string& name, Get get, con
             if (std::find(allowed.begin(), allowed.end(), value) == allowed.end())
               not_allowed(where, key, std::string(value), noun, allowed);
           },
-          allowed_text(quoted(allowed), doc), doc};
+          allowed_text(quoted(allowed), doc),
+          doc};
 }
 
 /// "savage-hutter", "hydrostatic" or a fixed K (a number > 0).
 inline KeySpec earth_pressure(Doc doc) {
   const std::string key = "physics.earth_pressure", or_number = " or a number K > 0";
   const std::vector<std::string_view> models{"savage-hutter", "hydrostatic"};
-  return {"physics", "earth_pressure",
+  return {"physics",
+          "earth_pressure",
           [=](Scenario& s, const toml::node& n, const std::string& where) {
             auto& p = s.physics;
             if (n.is_number()) {
@@ -388,7 +399,8 @@ inline KeySpec earth_pressure(Doc doc) {
               fail(where, key + " = " + number(p.fixed_k) + " is out of range: allowed savage-hutter, hydrostatic" +
                               or_number);
           },
-          "\"savage-hutter\", \"hydrostatic\" (K = 1), or a number K > 0", doc};
+          "\"savage-hutter\", \"hydrostatic\" (K = 1), or a number K > 0",
+          doc};
 }
 
 /// `s` null: the rest of the scenario is not read yet, so no memory estimate. The fixed cap keeps the
@@ -397,16 +409,17 @@ inline void check_cells(const std::string& where, std::int64_t cells, const Scen
   if (cells >= 10 && cells <= max_cells) return;
   std::string why = " is out of range";
   if (cells > max_cells && s) {
-    const MemoryEstimate e = estimate_memory(double(cells), snapshot_count(s->output), s->inflow.materials.size(),
-                                             series_rows(s->output));
+    const MemoryEstimate e =
+        estimate_memory(double(cells), snapshot_count(s->output), s->inflow.materials.size(), series_rows(s->output));
     why += " (about " + bytes_text(e.total()) + " of memory: " + parts_text(e) + ")";
   }
-  fail(where, "numerics.cells = " + std::to_string(cells) + why + ": allowed 10 <= cells <= " +
-                  std::to_string(max_cells));
+  fail(where,
+       "numerics.cells = " + std::to_string(cells) + why + ": allowed 10 <= cells <= " + std::to_string(max_cells));
 }
 
 inline KeySpec cells(Doc doc) {
-  return {"numerics", "cells",
+  return {"numerics",
+          "cells",
           [](Scenario& s, const toml::node& n, const std::string& where) {
             if (!n.is_integer()) wrong_type(where, "numerics.cells", "an integer", n);
             const std::int64_t value = n.as_integer()->get();
@@ -416,12 +429,14 @@ inline KeySpec cells(Doc doc) {
           },
           [](const Scenario& s) { return std::to_string(s.numerics.cells); },
           [](const Scenario& s, const std::string& where) { check_cells(where, s.numerics.cells, &s); },
-          "integer 10 <= cells <= " + std::to_string(max_cells), doc};
+          "integer 10 <= cells <= " + std::to_string(max_cells),
+          doc};
 }
 
 inline KeySpec limiter(Doc doc) {
   const std::string key = "numerics.limiter";
-  return {"numerics", "limiter",
+  return {"numerics",
+          "limiter",
           [=](Scenario& s, const toml::node& n, const std::string& where) {
             s.numerics.limiter = read_string(n, where, key);
           },
@@ -431,12 +446,14 @@ inline KeySpec limiter(Doc doc) {
             if (std::find(allowed.begin(), allowed.end(), s.numerics.limiter) == allowed.end())
               not_allowed(where, key, s.numerics.limiter, "a limiter", allowed);
           },
-          quoted(limiter_names()), doc};
+          quoted(limiter_names()),
+          doc};
 }
 
 inline KeySpec hydrograph(Doc doc) {
   const std::string key = "inflow.hydrograph", row_type = "an array of 3 numbers [time, depth, velocity]";
-  return {"inflow", "hydrograph",
+  return {"inflow",
+          "hydrograph",
           [=](Scenario& s, const toml::node& n, const std::string& where) {
             if (!n.is_array()) wrong_type(where, key, "an array of [time, depth, velocity] rows", n);
             s.inflow.hydrograph.clear();
@@ -445,8 +462,8 @@ inline KeySpec hydrograph(Doc doc) {
               const auto* r = row.as_array();
               if (!r || r->size() != 3 || !std::all_of(r->begin(), r->end(), [](auto& x) { return x.is_number(); }))
                 wrong_type(where, item, row_type, row);
-              s.inflow.hydrograph.push_back(
-                  {read_number((*r)[0], where, item), read_number((*r)[1], where, item), read_number((*r)[2], where, item)});
+              s.inflow.hydrograph.push_back({read_number((*r)[0], where, item), read_number((*r)[1], where, item),
+                                             read_number((*r)[2], where, item)});
             }
           },
           [](const Scenario& s) {
@@ -460,23 +477,25 @@ inline KeySpec hydrograph(Doc doc) {
               const auto& p = rows[i];
               const char* why = !(std::isfinite(p.time) && std::isfinite(p.depth) && std::isfinite(p.velocity))
                                     ? "has a value that is not a finite number"
-                                : p.time < 0                         ? "starts before time 0"
+                                : p.time < 0                            ? "starts before time 0"
                                 : i > 0 && !(p.time > rows[i - 1].time) ? "is not later than the row before"
-                                : p.depth < 0                        ? "has a negative depth"
-                                : p.velocity < 0                     ? "has a negative velocity"
-                                                                     : nullptr;
+                                : p.depth < 0                           ? "has a negative depth"
+                                : p.velocity < 0                        ? "has a negative velocity"
+                                                                        : nullptr;
               if (why)
                 fail(where, key + "[" + std::to_string(i) + "] = " + float_list({p.time, p.depth, p.velocity}) + " " +
                                 why + ": allowed rows [time, depth, velocity] with times >= 0 strictly increasing, " +
                                 "depth >= 0, velocity >= 0");
             }
           },
-          "rows [time, depth, velocity]: times >= 0 strictly increasing (s), depth >= 0 (m), velocity >= 0 (m/s)", doc};
+          "rows [time, depth, velocity]: times >= 0 strictly increasing (s), depth >= 0 (m), velocity >= 0 (m/s)",
+          doc};
 }
 
 inline KeySpec materials(Doc doc) {
   const std::string key = "inflow.materials", row_type = "a table {name = \"...\", volume = litres}";
-  return {"inflow", "materials",
+  return {"inflow",
+          "materials",
           [=](Scenario& s, const toml::node& n, const std::string& where) {
             if (!n.is_array()) wrong_type(where, key, "an array of tables {name, volume}", n);
             s.inflow.materials.clear();
@@ -510,22 +529,26 @@ inline KeySpec materials(Doc doc) {
                                 " holds a control character: allowed names of printable characters");
               for (std::size_t j = 0; j < i; ++j)
                 if (rows[j].name == rows[i].name)
-                  fail(where, item + ".name = " + clip(toml_string(rows[i].name)) + " is used twice: allowed unique names");
+                  fail(where,
+                       item + ".name = " + clip(toml_string(rows[i].name)) + " is used twice: allowed unique names");
               total += rows[i].volume;
             }
             if (!rows.empty() && std::abs(total - s.inflow.volume) > 1e-9 * s.inflow.volume)
-              fail(where, "inflow.materials add up to " + number(total) + " l but inflow.volume = " +
-                              number(s.inflow.volume) + " l: allowed volumes that sum to inflow.volume (omit "
+              fail(where, "inflow.materials add up to " + number(total) +
+                              " l but inflow.volume = " + number(s.inflow.volume) +
+                              " l: allowed volumes that sum to inflow.volume (omit "
                               "inflow.volume to take the sum)");
           },
-          "tables {name, volume}: printable, unique names; volumes > 0 (litres) summing to inflow.volume", doc};
+          "tables {name, volume}: printable, unique names; volumes > 0 (litres) summing to inflow.volume",
+          doc};
 }
 
 inline KeySpec times(Doc doc) {
   const std::string key = "output.times";
   const auto item = [key](std::size_t i) { return key + "[" + std::to_string(i) + "]"; };
   const std::string paper = "paper";
-  return {"output", "times",
+  return {"output",
+          "times",
           [=](Scenario& s, const toml::node& n, const std::string& where) {
             s.output.times.clear();
             s.output.paper_times = n.is_string();
@@ -534,14 +557,16 @@ inline KeySpec times(Doc doc) {
                           " or a list of times");
             if (n.is_string()) return;
             if (!n.is_array()) wrong_type(where, key, "\"paper\" or an array of numbers", n);
-            for (const auto& t : *n.as_array()) s.output.times.push_back(read_number(t, where, item(s.output.times.size())));
+            for (const auto& t : *n.as_array())
+              s.output.times.push_back(read_number(t, where, item(s.output.times.size())));
           },
           [=](const Scenario& s) { return s.output.paper_times ? toml_string(paper) : float_list(s.output.times); },
           [=](const Scenario& s, const std::string& where) {
             const auto& t = s.output.times;
             if (s.output.paper_times && !t.empty())
-              fail(where, key + " lists times and asks for the paper's panel times: allowed one of them (a Scenario "
-                                "built in C++ sets either times or paper_times)");
+              fail(where, key +
+                              " lists times and asks for the paper's panel times: allowed one of them (a Scenario "
+                              "built in C++ sets either times or paper_times)");
             for (std::size_t i = 0; i < t.size(); ++i) {
               const bool late = t[i] > s.output.t_end;
               const char* why = !std::isfinite(t[i])          ? " is not a finite number"
@@ -549,19 +574,21 @@ inline KeySpec times(Doc doc) {
                                 : i > 0 && !(t[i] > t[i - 1]) ? " is not later than the time before"
                                                               : nullptr;
               if (why)
-                fail(where, item(i) + " = " + number(t[i]) + why +
-                                ": allowed strictly increasing times with 0 <= t <= output.t_end = " +
-                                number(s.output.t_end) +
-                                (late ? " (for snapshots that follow t_end, give output.times = \"paper\" or []"
-                                        " with output.every)"
-                                      : ""));
+                fail(where,
+                     item(i) + " = " + number(t[i]) + why +
+                         ": allowed strictly increasing times with 0 <= t <= output.t_end = " + number(s.output.t_end) +
+                         (late ? " (for snapshots that follow t_end, give output.times = \"paper\" or []"
+                                 " with output.every)"
+                               : ""));
             }
           },
-          "\"paper\", or strictly increasing times in [0, t_end] ([] for none)", doc};
+          "\"paper\", or strictly increasing times in [0, t_end] ([] for none)",
+          doc};
 }
 
 // "section", "name", and a getter that works on Scenario& and const Scenario&.
-#define CHUTE_KEY(section, name) #section, #name, [](auto& s) -> auto& { return s.section.name; }
+#define CHUTE_KEY(section, name) \
+#section, #name, [](auto& s) -> auto& { return s.section.name; }
 
 /// Every key, in file order. Keys whose range depends on other keys are finished in check_relations.
 inline const std::vector<KeySpec>& specs() {
@@ -579,8 +606,9 @@ inline const std::vector<KeySpec>& specs() {
               {"", "false: the paper's s = 0 (no gravity along the slope, no bed friction)"}),
       real(CHUTE_KEY(physics, gravity), gt(0), {"m/s^2", "gravitational acceleration g"}),
       choice(CHUTE_KEY(physics, k_switch), "a K switching rule",
-             {"", "K is active where u rises across a cell and both neighbours (monotone) or across the cell (sign); "
-                  "no threshold (docs/physics.md)"}),
+             {"",
+              "K is active where u rises across a cell and both neighbours (monotone) or across the cell (sign); "
+              "no threshold (docs/physics.md)"}),
       choice(CHUTE_KEY(initial, kind), "an initial state",
              {"", "the initial state: an empty channel, a dam break at initial.position, a block on [from, to)"}),
       real(CHUTE_KEY(initial, position), any(),
@@ -594,15 +622,19 @@ inline const std::vector<KeySpec>& specs() {
       real(CHUTE_KEY(initial, depth), ge(0), {"m", "block: its depth", "> 0 for a block"}),
       real(CHUTE_KEY(initial, velocity), any(), {"m/s", "velocity of the dam break or the block"}),
       choice(CHUTE_KEY(inflow, model), "an inflow model",
-             {"", "what the silo gate prescribes: the flux h_s u_s; the state (h_s, u_s), the flux following from the "
-                  "flow (the paper's); a discharge throttled as the deposit buries the gate (docs/physics.md)"}),
+             {"",
+              "what the silo gate prescribes: the flux h_s u_s; the state (h_s, u_s), the flux following from the "
+              "flow (the paper's); a discharge throttled as the deposit buries the gate (docs/physics.md)"}),
       real(CHUTE_KEY(inflow, depth), gt(0), {"m", "the silo gate's opening h_s"}),
       real(CHUTE_KEY(inflow, velocity), ge(0),
-           {"m/s", "the velocity u_s at the gate; with \"state\", u_s = 0 drains the gate's state under its own pressure",
+           {"m/s",
+            "the velocity u_s at the gate; with \"state\", u_s = 0 drains the gate's state under its own pressure",
             "> 0 for \"flux\" and \"reservoir\""}),
       real(CHUTE_KEY(inflow, volume), ge(0),
-           {"litres", "volume released through the channel width, then the gate closes (omitted with "
-                      "inflow.materials: their sum)", "> 0 with an inflow"}),
+           {"litres",
+            "volume released through the channel width, then the gate closes (omitted with "
+            "inflow.materials: their sum)",
+            "> 0 with an inflow"}),
       hydrograph({"", "replaces inflow.depth and inflow.velocity, linear in time"}),
       materials({"", "materials released in turn (paper Fig. 8); [] is one material"}),
       real(CHUTE_KEY(inflow, silo_height), ge(0),
@@ -611,28 +643,33 @@ inline const std::vector<KeySpec>& specs() {
       choice(CHUTE_KEY(boundary, upstream), "an upstream boundary", {"", "the end at x = 0"}),
       choice(CHUTE_KEY(boundary, downstream), "a downstream boundary", {"", "the end at x = channel.length"},
              {"wall", "outflow"}),
-      cells({"", "cells on [0, channel.length] (a grid this machine cannot hold is refused, naming the memory it needs)"}),
+      cells({"",
+             "cells on [0, channel.length] (a grid this machine cannot hold is refused, naming the memory it needs)"}),
       limiter({"", "TVD slope limiter"}),
       real(CHUTE_KEY(numerics, cfl), gt(0).le(0.5), {"", "Courant number"}),
       real(CHUTE_KEY(numerics, dry_ratio), gt(0).lt(1e-2),
-           {"", "cells thinner than this fraction of the depth scale H are dry (u = 0); H is the deepest of the gate "
-                "opening and the initial depths"}),
-      real(CHUTE_KEY(numerics, min_time_step), gt(0), {"s", "a CFL step shorter than this stops the run as a numerical fault"}),
+           {"",
+            "cells thinner than this fraction of the depth scale H are dry (u = 0); H is the deepest of the gate "
+            "opening and the initial depths"}),
+      real(CHUTE_KEY(numerics, min_time_step), gt(0),
+           {"s", "a CFL step shorter than this stops the run as a numerical fault"}),
       real(CHUTE_KEY(numerics, mass_tolerance), gt(0).lt(1),
            {"", "relative drift of the mass balance that stops the run as a numerical fault"}),
       real(CHUTE_KEY(output, t_end), gt(0), {"s", "end of the run, always the last snapshot"}),
-      times({"s", "snapshots: \"paper\" takes the paper's panel times 1.00 + (k - 2) 0.2655 s (its 22 panels to 6.31 s, "
-                  "continued at that spacing) up to t_end; a list is taken as given; together with output.every's"}),
-      real(CHUTE_KEY(output, every), ge(0),
-           {"s", "also a snapshot at 0, every, 2 every, ... up to t_end (0: none); with output.times = [] these alone"}),
+      times({"s",
+             "snapshots: \"paper\" takes the paper's panel times 1.00 + (k - 2) 0.2655 s (its 22 panels to 6.31 s, "
+             "continued at that spacing) up to t_end; a list is taken as given; together with output.every's"}),
+      real(
+          CHUTE_KEY(output, every), ge(0),
+          {"s", "also a snapshot at 0, every, 2 every, ... up to t_end (0: none); with output.times = [] these alone"}),
       real(CHUTE_KEY(output, series_interval), ge(0), {"s", "spacing of the series rows (0: every step)"}),
       real(CHUTE_KEY(output, front_ratio), gt(0).lt(1),
            {"", "a cell deeper than this fraction of H is reached by the flow (front, impact, u_max, shock, deposit)"}),
-      real(CHUTE_KEY(output, rest_froude), gt(0).lt(1), {"", "at rest: no faster than this fraction of √(g H) (stop_time)"}),
+      real(CHUTE_KEY(output, rest_froude), gt(0).lt(1),
+           {"", "at rest: no faster than this fraction of √(g H) (stop_time)"}),
       real(CHUTE_KEY(output, rest_ratio), gt(0).lt(1),
            {"", "at rest: stop_time counts every cell deeper than this fraction of H, thin films included"}),
-      real(CHUTE_KEY(output, checkpoint_interval), ge(0),
-           {"s", "wall-clock time between checkpoints (0: none)"}),
+      real(CHUTE_KEY(output, checkpoint_interval), ge(0), {"s", "wall-clock time between checkpoints (0: none)"}),
       integer(CHUTE_KEY(output, checkpoint_steps), ge(0), {"", "time steps between checkpoints (0: none)"}),
   };
   return table;
@@ -662,15 +699,18 @@ inline const std::vector<std::pair<std::string_view, std::string_view>>& removed
   static const std::vector<std::pair<std::string_view, std::string_view>> table{
       {"physics.active_strain_rate",
        "removed: K switching has no dimensional threshold now; use physics.k_switch = \"monotone\" or \"sign\""},
-      {"numerics.dry_depth", "removed: thresholds scale with the scenario now; use numerics.dry_ratio, a fraction of the depth scale"},
-      {"output.front_depth", "removed: thresholds scale with the scenario now; use output.front_ratio, a fraction of the depth scale"},
-      {"output.stop_speed", "removed: thresholds scale with the scenario now; use output.rest_froude, a fraction of sqrt(g H)"},
+      {"numerics.dry_depth",
+       "removed: thresholds scale with the scenario now; use numerics.dry_ratio, a fraction of the depth scale"},
+      {"output.front_depth",
+       "removed: thresholds scale with the scenario now; use output.front_ratio, a fraction of the depth scale"},
+      {"output.stop_speed",
+       "removed: thresholds scale with the scenario now; use output.rest_froude, a fraction of sqrt(g H)"},
   };
   return table;
 }
 
-/// A removed key's replacement, else a valid key one edit away, else one with the same name in another table (`[numerics] t_end`), else
-/// the closest within three edits.
+/// A removed key's replacement, else a valid key one edit away, else one with the same name in another table
+/// (`[numerics] t_end`), else the closest within three edits.
 inline std::string key_hint(const std::string& key) {
   for (const auto& [old_key, replacement] : removed_keys())
     if (key == old_key) return " (" + std::string(replacement) + ")";
@@ -693,11 +733,12 @@ inline void check_gate_delivers(const Scenario& s, const Origin& at) {
   if (in.hydrograph.empty() && !delivers(in.depth, in.velocity))
     fail(at("inflow.velocity"), "inflow.velocity = 0 releases nothing through the gate with " + model +
                                     " (the flux is inflow.depth x inflow.velocity): allowed velocity > 0");
-  if (!in.hydrograph.empty() &&
-      std::none_of(in.hydrograph.begin(), in.hydrograph.end(), [&](const auto& r) { return delivers(r.depth, r.velocity); }))
+  if (!in.hydrograph.empty() && std::none_of(in.hydrograph.begin(), in.hydrograph.end(),
+                                             [&](const auto& r) { return delivers(r.depth, r.velocity); }))
     fail(at("inflow.hydrograph"), "inflow.hydrograph releases nothing through the gate with " + model +
                                       ": every row has depth 0" + (by_pressure ? "" : " or velocity 0") +
-                                      "; allowed at least one row with depth > 0" + (by_pressure ? "" : " and velocity > 0"));
+                                      "; allowed at least one row with depth > 0" +
+                                      (by_pressure ? "" : " and velocity > 0"));
 }
 
 /// The initial state's material covers a cell centre x_j = (j + 1/2) dx: a block narrower than a cell,
@@ -715,7 +756,8 @@ inline void check_initial_cells(const Scenario& s, const Origin& at) {
     for (int k = j; k < std::min(j + 3, n); ++k) covered = covered || (centre(k) >= init.from && centre(k) < init.to);
     if (!covered)
       fail(at("initial.from"), "initial.from = " + number(init.from) + " and initial.to = " + number(init.to) +
-                                   " hold no cell centre" + cells + ": allowed a block that covers at least one centre");
+                                   " hold no cell centre" + cells +
+                                   ": allowed a block that covers at least one centre");
   }
   if (init.kind == InitialKind::dam_break) {
     const bool left = init.depth_left > 0 && centre(0) < init.position;
@@ -732,11 +774,10 @@ inline void check_initial_cells(const Scenario& s, const Origin& at) {
 inline void check_relations(const Scenario& s, const Origin& at) {
   const auto& m = s.material;
   if (s.physics.earth_pressure == EarthPressure::savage_hutter && m.bed_friction > m.internal_friction)
-    fail(at("material.bed_friction"),
-         "material.bed_friction = " + number(m.bed_friction) + " exceeds material.internal_friction = " +
-             number(m.internal_friction) +
-             ": the Savage-Hutter earth pressure coefficient is complex for delta > phi; "
-             "allowed 0 <= bed_friction <= internal_friction");
+    fail(at("material.bed_friction"), "material.bed_friction = " + number(m.bed_friction) +
+                                          " exceeds material.internal_friction = " + number(m.internal_friction) +
+                                          ": the Savage-Hutter earth pressure coefficient is complex for delta > phi; "
+                                          "allowed 0 <= bed_friction <= internal_friction");
   const auto& init = s.initial;
   const std::string length = "channel.length = " + number(s.channel.length);
   if (init.kind == InitialKind::dam_break) {
@@ -744,8 +785,9 @@ inline void check_relations(const Scenario& s, const Origin& at) {
       fail(at("initial.position"), "initial.position = " + number(init.position) +
                                        " is outside the channel: allowed 0 <= position <= " + length);
     if (!(init.depth_left > 0 || init.depth_right > 0))
-      fail(at("initial.depth_left"), "initial.depth_left = 0 and initial.depth_right = 0: a dam break needs "
-                                     "material on one side; allowed depth_left > 0 or depth_right > 0");
+      fail(at("initial.depth_left"),
+           "initial.depth_left = 0 and initial.depth_right = 0: a dam break needs "
+           "material on one side; allowed depth_left > 0 or depth_right > 0");
   }
   if (init.kind == InitialKind::block) {
     if (!(init.from >= 0 && init.from < init.to && init.to <= s.channel.length))
@@ -763,8 +805,9 @@ inline void check_relations(const Scenario& s, const Origin& at) {
                                          "or 0 for the head of the free discharge");
   }
   if (s.boundary.upstream == BoundaryKind::inflow && !(s.inflow.volume > 0))
-    fail(at("inflow.volume"), "inflow.volume = 0 is out of range with boundary.upstream = \"inflow\": "
-                              "allowed volume > 0 (litres)");
+    fail(at("inflow.volume"),
+         "inflow.volume = 0 is out of range with boundary.upstream = \"inflow\": "
+         "allowed volume > 0 (litres)");
   if (s.boundary.upstream == BoundaryKind::inflow) check_gate_delivers(s, at);
   check_initial_cells(s, at);
 }
@@ -787,14 +830,16 @@ inline void check_finite(const Scenario& s, const Origin& at) {
     const Factor& f = *std::max_element(factors.begin(), factors.end(),
                                         [&](const Factor& a, const Factor& b) { return size(a) < size(b); });
     const std::string key = f.key.substr(0, f.key.find_first_of("[ "));  // a hydrograph row: inflow.hydrograph
-    fail(at(key), f.key + " = " + number(f.value) + " makes " + what + " overflow: allowed values for which it is finite");
+    fail(at(key),
+         f.key + " = " + number(f.value) + " makes " + what + " overflow: allowed values for which it is finite");
   };
   const SavageHutter p = physics_of(s);
   const double beta = std::max(p.k_active, p.k_passive) * p.g_normal, g = s.physics.gravity;
   const Factor gravity{"physics.gravity", g, g};
-  const Factor k = s.physics.earth_pressure == EarthPressure::fixed
-                       ? Factor{"physics.earth_pressure", s.physics.fixed_k, s.physics.fixed_k}
-                       : Factor{"material.internal_friction", s.material.internal_friction, std::max(p.k_active, p.k_passive)};
+  const Factor k =
+      s.physics.earth_pressure == EarthPressure::fixed
+          ? Factor{"physics.earth_pressure", s.physics.fixed_k, s.physics.fixed_k}
+          : Factor{"material.internal_friction", s.material.internal_friction, std::max(p.k_active, p.k_passive)};
   check(beta + p.g_along + p.friction, {gravity, k}, "beta = K g cos(zeta) or g sin(zeta)");
   // each state the run starts from or receives: (depth key, h, velocity key, u)
   std::vector<std::tuple<std::string, double, std::string, double>> states;
@@ -811,7 +856,8 @@ inline void check_finite(const Scenario& s, const Origin& at) {
     states.emplace_back("initial.depth_left", init.depth_left, "initial.velocity", init.velocity);
     states.emplace_back("initial.depth_right", init.depth_right, "initial.velocity", init.velocity);
   }
-  if (init.kind == InitialKind::block) states.emplace_back("initial.depth", init.depth, "initial.velocity", init.velocity);
+  if (init.kind == InitialKind::block)
+    states.emplace_back("initial.depth", init.depth, "initial.velocity", init.velocity);
   for (const auto& [depth_key, h, velocity_key, u] : states) {
     check(0.5 * beta * h * h + std::sqrt(beta * h), {{depth_key, h, h * h}, gravity, k},
           "the pressure beta h^2 / 2 or the wave speed");
@@ -820,7 +866,8 @@ inline void check_finite(const Scenario& s, const Origin& at) {
   const double H = depth_scale(s), width = s.channel.width;
   check(in.volume * 1e-3 / width, {{"inflow.volume", in.volume, in.volume}, {"channel.width", width, 1 / width}},
         "the inflow volume per unit width");
-  check(H * s.channel.length * width, {{"channel.length", s.channel.length, s.channel.length}, {"channel.width", width, width}},
+  check(H * s.channel.length * width,
+        {{"channel.length", s.channel.length, s.channel.length}, {"channel.width", width, width}},
         "the volume the channel holds");
   check(s.material.density * beta * H * H, {{"material.density", s.material.density, s.material.density}, gravity, k},
         "the wall force");
@@ -831,7 +878,8 @@ inline void check_finite(const Scenario& s, const Origin& at) {
 inline void check_generated_times(const Scenario& s, const Origin& at) {
   const Output& out = s.output;
   if (out.paper_times && paper_panel_times(out.t_end, max_panel_times + 1).size() > max_panel_times)
-    fail(at("output.t_end"), "output.t_end = " + number(out.t_end) + " with output.times = \"paper\" would take more than " +
+    fail(at("output.t_end"), "output.t_end = " + number(out.t_end) +
+                                 " with output.times = \"paper\" would take more than " +
                                  std::to_string(max_panel_times) +
                                  " snapshots at the paper's panel times (one every 0.2655 s): allowed t_end <= " +
                                  number(paper_panel_times(out.t_end, max_panel_times).back()) +
@@ -866,8 +914,10 @@ inline toml::table parse_toml(std::string_view text, const std::string& source) 
 inline void apply_override(toml::table& root, const Override& given, Origin& origin) {
   const std::string& item = given.item;
   const auto eq = item.find('=');
-  if (eq == std::string::npos) fail(given.by + " " + clip(item), "expected key=value, e.g. " + given.by + " numerics.cfl=0.4");
-  const std::string key = trim(item.substr(0, eq)), value = trim(item.substr(eq + 1)), where = given.by + " " + clip(key);
+  if (eq == std::string::npos)
+    fail(given.by + " " + clip(item), "expected key=value, e.g. " + given.by + " numerics.cfl=0.4");
+  const std::string key = trim(item.substr(0, eq)), value = trim(item.substr(eq + 1)),
+                    where = given.by + " " + clip(key);
   const KeySpec* spec = find_spec(key);
   if (!spec) fail(where, "unknown key '" + clip(key) + "'" + key_hint(key));
   toml::node& node = root.insert(spec->section, toml::table{}).first->second;
@@ -1009,7 +1059,8 @@ inline std::vector<KeyInfo> key_infos() {
 inline KeyInfo describe_key(const std::string& key) {
   for (auto& info : key_infos())
     if (info.key == key) return info;
-  throw ScenarioError(scenario_io::one_line("unknown key '" + scenario_io::clip(key) + "'" + scenario_io::key_hint(key)));
+  throw ScenarioError(
+      scenario_io::one_line("unknown key '" + scenario_io::clip(key) + "'" + scenario_io::key_hint(key)));
 }
 
 /// One key for a terminal: "output.every = 0.0 (s)", then what is allowed and what it means, indented.

@@ -93,7 +93,8 @@ inline SweepPlan read_sweep(const std::string& path) {
       fail(path, "unknown key '" + scenario_io::clip(key) + "'; allowed scenario, kind, seed, [vary], [[member]]");
   }
   const auto* scenario = root["scenario"].as_string();
-  if (!scenario || scenario->get().empty()) fail(path, "scenario: give the base scenario file, scenario = \"FILE.toml\"");
+  if (!scenario || scenario->get().empty())
+    fail(path, "scenario: give the base scenario file, scenario = \"FILE.toml\"");
   const std::filesystem::path base(scenario->get());
   plan.scenario = base.is_absolute() ? base.string() : (std::filesystem::path(path).parent_path() / base).string();
   if (const auto* seed = root["seed"].as_integer()) {
@@ -110,8 +111,9 @@ inline SweepPlan read_sweep(const std::string& path) {
     plan.kind = kind->get();
     const bool listed = plan.kind == "lhs" || plan.kind == "random" || plan.kind == "list";
     if (!(plan.kind == "product" && vary) && !(listed && members))
-      fail(path, "kind = \"" + scenario_io::clip(plan.kind) + "\": allowed \"product\" with [vary], \"lhs\", "
-                 "\"random\" or \"list\" with [[member]]");
+      fail(path, "kind = \"" + scenario_io::clip(plan.kind) +
+                     "\": allowed \"product\" with [vary], \"lhs\", "
+                     "\"random\" or \"list\" with [[member]]");
   } else if (root["kind"]) {
     fail(path, "kind: allowed \"product\", \"lhs\", \"random\", \"list\"");
   } else {
@@ -141,7 +143,8 @@ inline SweepPlan read_sweep(const std::string& path) {
     }
     for (std::size_t k = 0; k < count; ++k) {  // the last key varies fastest
       std::vector<std::string> member(axes.size());
-      for (std::size_t j = axes.size(), rest = k; j-- > 0; rest /= axes[j].size()) member[j] = axes[j][rest % axes[j].size()];
+      for (std::size_t j = axes.size(), rest = k; j-- > 0; rest /= axes[j].size())
+        member[j] = axes[j][rest % axes[j].size()];
       plan.members.push_back(std::move(member));
     }
     return plan;
