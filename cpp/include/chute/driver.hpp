@@ -26,13 +26,13 @@ struct Checkpoints {
   }
 };
 
-/// Runs a scenario to t_end (or on from a checkpoint, with `so_far` its result) and returns everything
-/// recorded (`so_far.scenario_toml` and `.provenance` are carried into checkpoints and the result); a
+/// Runs a scenario to t_end (or on from a checkpoint, with `earlier` its result) and returns everything
+/// recorded (`earlier.scenario_toml` and `.provenance` are carried into checkpoints and the result); a
 /// numerical fault gives an incomplete result carrying the message. `progress` is called after every
 /// step; returning false stops the run (the result says "interrupted"). The run session
 /// (io/run_session.hpp) adds the files, the stop signals and the provenance.
 template <class Progress>
-Result simulate(Simulation& sim, Progress&& progress, const Checkpoints& checkpoints = {}, Result so_far = {}) {
+Result simulate(Simulation& sim, Progress&& progress, const Checkpoints& checkpoints = {}, Result earlier = {}) {
   using Clock = std::chrono::steady_clock;
   struct Observer : Recorder {
     using Recorder::Recorder;
@@ -52,7 +52,7 @@ Result simulate(Simulation& sim, Progress&& progress, const Checkpoints& checkpo
       }
       return (*progress)(t, steps);
     }
-  } recorder(std::move(so_far));
+  } recorder(std::move(earlier));
   recorder.progress = &progress, recorder.checkpoints = &checkpoints, recorder.sim = &sim;
   recorder.last_steps = sim.steps();
   // a continued run counts one restart more (the build, host and times: io/provenance.hpp)

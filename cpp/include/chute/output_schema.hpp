@@ -44,7 +44,7 @@ constexpr const char* sampling_text(Sampling s) {
 /// people (Python's Result.describe() and docstrings, README's output table). A column renamed since
 /// earlier files has its `former` name, which reading maps to the new one; one `added` since is absent
 /// from earlier files and reads as NaN.
-struct SeriesQuantity {
+struct SeriesQuantity {  // NOLINT(clang-analyzer-optin.performance.Padding): a table of 17 rows, read in file order
   const char* name;
   std::vector<double> Series::*column;
   const char* units;

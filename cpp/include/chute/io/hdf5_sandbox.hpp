@@ -65,7 +65,7 @@ inline std::string write_new_file(const std::string& tmp, const Result& r, const
     // on disk before it replaces anything: a crash after the rename must not leave an empty file
     const int sync = ::open(tmp.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
     if (sync < 0 || ::fsync(sync) != 0) {
-      const std::string why = "cannot flush '" + tmp + "' to disk: " + std::strerror(errno);
+      std::string why = "cannot flush '" + tmp + "' to disk: " + std::strerror(errno);
       if (sync >= 0) ::close(sync);
       return why;
     }

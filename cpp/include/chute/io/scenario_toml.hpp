@@ -400,7 +400,7 @@ inline KeySpec earth_pressure(Doc doc) {
                               or_number);
           },
           "\"savage-hutter\", \"hydrostatic\" (K = 1), or a number K > 0",
-          doc};
+          std::move(doc)};
 }
 
 /// `s` null: the rest of the scenario is not read yet, so no memory estimate. The fixed cap keeps the
@@ -430,7 +430,7 @@ inline KeySpec cells(Doc doc) {
           [](const Scenario& s) { return std::to_string(s.numerics.cells); },
           [](const Scenario& s, const std::string& where) { check_cells(where, s.numerics.cells, &s); },
           "integer 10 <= cells <= " + std::to_string(max_cells),
-          doc};
+          std::move(doc)};
 }
 
 inline KeySpec limiter(Doc doc) {
@@ -447,7 +447,7 @@ inline KeySpec limiter(Doc doc) {
               not_allowed(where, key, s.numerics.limiter, "a limiter", allowed);
           },
           quoted(limiter_names()),
-          doc};
+          std::move(doc)};
 }
 
 inline KeySpec hydrograph(Doc doc) {
@@ -489,7 +489,7 @@ inline KeySpec hydrograph(Doc doc) {
             }
           },
           "rows [time, depth, velocity]: times >= 0 strictly increasing (s), depth >= 0 (m), velocity >= 0 (m/s)",
-          doc};
+          std::move(doc)};
 }
 
 inline KeySpec materials(Doc doc) {
@@ -540,7 +540,7 @@ inline KeySpec materials(Doc doc) {
                               "inflow.volume to take the sum)");
           },
           "tables {name, volume}: printable, unique names; volumes > 0 (litres) summing to inflow.volume",
-          doc};
+          std::move(doc)};
 }
 
 inline KeySpec times(Doc doc) {
@@ -583,7 +583,7 @@ inline KeySpec times(Doc doc) {
             }
           },
           "\"paper\", or strictly increasing times in [0, t_end] ([] for none)",
-          doc};
+          std::move(doc)};
 }
 
 // "section", "name", and a getter that works on Scenario& and const Scenario&.
