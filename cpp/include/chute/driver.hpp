@@ -52,7 +52,8 @@ Result simulate(Simulation& sim, Progress&& progress, const Checkpoints& checkpo
       }
       return (*progress)(t, steps);
     }
-  } recorder(std::move(earlier));
+  };
+  Observer recorder(std::move(earlier));
   recorder.progress = &progress, recorder.checkpoints = &checkpoints, recorder.sim = &sim;
   recorder.last_steps = sim.steps();
   // a continued run counts one restart more (the build, host and times: io/provenance.hpp)
