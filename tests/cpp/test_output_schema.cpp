@@ -91,3 +91,15 @@ TEST(OutputSchema, EveryQuantityHasAUnitAndWordsForPeople) {
   EXPECT_STREQ(variable("u").units, "m s-1");
   EXPECT_THROW(variable("velocity"), std::logic_error);
 }
+
+TEST(OutputSchema, EveryRowSamplesFromTheSampleOrFromTheSeriesAsItsSamplingSays) {
+  EXPECT_TRUE(schema_detail::well_formed());
+  std::size_t after_run = 0;
+  for (const SeriesQuantity& q : series_quantities) {
+    SCOPED_TRACE(q.name);
+    EXPECT_EQ(q.sampling == Sampling::after_run, q.of_row == nullptr);
+    EXPECT_NE(q.of_row == nullptr, q.of_series == nullptr);
+    after_run += q.sampling == Sampling::after_run ? 1 : 0;
+  }
+  EXPECT_EQ(after_run, 1u);  // shock_speed, from shock
+}

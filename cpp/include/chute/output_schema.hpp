@@ -225,7 +225,10 @@ constexpr std::size_t count(Sampling sampling) {
   for (const SeriesQuantity& q : series_quantities) n += q.sampling == sampling ? 1 : 0;
   return n;
 }
-constexpr bool well_formed() {
+/// Whether every row takes its value either from the Sample (of_row) or from the series (of_series), as
+/// its sampling says. Not a static_assert: GCC with -fsanitize=undefined cannot compare function
+/// addresses in a constant expression (tests/cpp/test_output_schema.cpp checks it).
+inline bool well_formed() {
   for (const SeriesQuantity& q : series_quantities)
     if ((q.sampling == Sampling::after_run) != (q.of_row == nullptr) ||
         (q.of_series == nullptr) == (q.of_row == nullptr))
@@ -250,7 +253,6 @@ static_assert(sizeof(Events) == std::size(event_quantities) * sizeof(double), "e
 static_assert(sizeof(Provenance) == std::size(provenance_quantities) * sizeof(std::string) + sizeof(long long),
               "every provenance string needs its row");
 static_assert(std::string_view(series_quantities[0].name) == "time", "the series' first column is its time");
-static_assert(schema_detail::well_formed(), "a row samples its value either from the Sample or from the series");
 static_assert(schema_detail::distinct_names(series_quantities) && schema_detail::distinct_names(event_quantities) &&
                   schema_detail::distinct_names(variables),
               "each output quantity has its own name");
