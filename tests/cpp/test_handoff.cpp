@@ -33,7 +33,7 @@ Result full_result() {
   r.isochron_time = {0.25, 0.5};
   r.events = {0.9, 4.46, undefined};
   r.steps = 1234, r.complete = true;
-  r.scenario_toml = std::string("[channel]\nlength = 2.0\n\0tail", 30), r.message = "";
+  r.scenario_toml = std::string("[channel]\nlength = 2.0\n\0tail", 28), r.message = "";
   r.provenance = {"1.2.3", "Release", "abc", "gcc", "host", "2026-12-15T09:00:00Z", "2026-12-15T09:00:02Z", 3};
   return r;
 }

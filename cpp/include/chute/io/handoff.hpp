@@ -22,7 +22,9 @@ class Packer {
  public:
   std::string bytes;
 
-  void raw(const void* p, std::size_t n) { bytes.append(static_cast<const char*>(p), n); }
+  void raw(const void* p, std::size_t n) {
+    if (n > 0) bytes.append(static_cast<const char*>(p), n);  // an empty array's data() may be null
+  }
   void count(std::uint64_t n) { raw(&n, sizeof n); }
   void real(double v) { raw(&v, sizeof v); }
   void integer(long long v) { raw(&v, sizeof v); }
@@ -42,7 +44,7 @@ class Unpacker {
 
   void raw(void* p, std::size_t n) {
     if (n > bytes_.size() - at_) throw std::runtime_error("the reading process's report is cut short");
-    std::memcpy(p, bytes_.data() + at_, n);
+    if (n > 0) std::memcpy(p, bytes_.data() + at_, n);  // an empty array's data() may be null
     at_ += n;
   }
   std::uint64_t count() {
