@@ -653,15 +653,11 @@ def _number(text: str, key: str) -> float:
 
 
 def _value(text: str, key: str) -> Any:
-    try:
-        import tomllib
-    except ImportError:  # Python < 3.11
-        import tomli as tomllib
     if not text:
         raise SweepError(f"--vary {key}: an empty value")
     try:
-        return tomllib.loads(f"v = {text}")["v"]
-    except tomllib.TOMLDecodeError:
+        return _toml_value(text)
+    except ValueError:  # TOMLDecodeError
         return text  # a bare word: a string (numerics.limiter=minmod,superbee)
 
 
